@@ -39,10 +39,12 @@ from ._jit import jit, kernel
 from .dense import dense_coefficients, dense_state
 from .events import (TIME_TOL, event_rate, event_value, fires, fires_at_start, is_nonlinear,
                      step_firings)
+from .knots import NO_KNOT, aim, first_crossing, has_knots, on_knot_tolerance, table_argument
 from .layout import (C_ATOL, C_FIXED_STEP, C_FIRST_STEP, C_KEEP_DENSE, C_MAX_STEP, C_NO_SAMPLES,
                      C_RTOL, C_T_MAX, C_TABLE_ERROR, E_DIRECTION, E_TERMINAL, I_CAPACITY,
                      I_EVENT_CAPACITY, I_KEEP_DENSE, I_N_TOTAL, I_EVENTS, MAX_DEGREE, N_CONTROLS,
-                     N_STATS, S_ACCEPTED, S_DOMAIN_FLAGS, S_EVENTS, S_NFEV, S_REJECTED, S_SAMPLES)
+                     N_STATS, S_ACCEPTED, S_DOMAIN_FLAGS, S_EVENTS, S_NFEV, S_REJECTED, S_SAMPLES,
+                     T_DRAG, T_LIFT)
 from .rhs import aero_along as _rhs_aero_along
 from .rhs import extremes_along as _rhs_extremes_along
 from .rhs import spin_along as _rhs_spin_along
@@ -109,6 +111,8 @@ def integrate_views(prob, method, controls, output, work):
     keep_dense = ctl[C_KEEP_DENSE] != 0.0
     store_samples = ctl[C_NO_SAMPLES] == 0.0
     adaptive = error_kind != ERROR_NONE
+    # steps stop at the knots of the force tables (core.knots; not for a fixed step)
+    check_knots = adaptive and has_knots(prob)
     examine_every_step = keep_dense  # sphere/speed events need every step's dense output
     for e in range(events.shape[0]):
         if is_nonlinear(events[e]):
@@ -172,6 +176,17 @@ def integrate_views(prob, method, controls, output, work):
         after_rejection = False
         nonfinite_retries = 0
         attempts = 0
+        # knots: each table's argument at the step's start, the knot the step started
+        # on (not a crossing), and the state of a step being taken again to land on one
+        arg_drag = table_argument(prob, y, T_DRAG) if check_knots else math.nan
+        arg_lift = table_argument(prob, y, T_LIFT) if check_knots else math.nan
+        skip_drag = NO_KNOT
+        skip_lift = NO_KNOT
+        landing = False  # the step is being taken again to end on a knot: which one
+        landing_which = T_DRAG
+        landing_knot = NO_KNOT
+        h_after_landing = 0.0
+        on_knot = on_knot_tolerance(rtol)
         while True:
             if attempts >= max_steps:
                 status = st.MAX_STEPS
@@ -187,6 +202,17 @@ def integrate_views(prob, method, controls, output, work):
             if h_try <= 16.0 * _EPS * max(abs(t), 1e-300):
                 status = st.NONFINITE if nonfinite_retries > 0 else st.STEP_TOO_SMALL
                 break
+            aimed = False
+            if check_knots and not landing:
+                # aim the step at the next knot it is predicted to reach (core.knots.aim)
+                tau, spent = aim(prob, y, K[0], arg_drag, arg_lift, (skip_drag, skip_lift),
+                                 h_try, on_knot, ytmp, ftmp)
+                nfev += spent
+                if tau < h_try:
+                    h_after_landing = h_try  # the width the controller asked for
+                    h_try = tau
+                    lands_on_t_max = False
+                    aimed = True
             attempts += 1
             step_flags = rk_step(t, y, h_try, method, K, prob, y_new, ytmp)
             nfev += n_stages
@@ -199,6 +225,7 @@ def integrate_views(prob, method, controls, output, work):
                     h = h_try * 0.2
                     rejected += 1
                     after_rejection = True
+                    landing = False
                     continue
                 status = st.NONFINITE
                 break
@@ -209,9 +236,35 @@ def integrate_views(prob, method, controls, output, work):
                     h = h_try * step_factor(err, error_order, True)
                     rejected += 1
                     after_rejection = True
+                    landing = False
                     continue
                 factor = step_factor(err, error_order, after_rejection)
                 after_rejection = False
+            landed = False
+            if check_knots:
+                new_drag = table_argument(prob, y_new, T_DRAG)
+                new_lift = table_argument(prob, y_new, T_LIFT)
+                if not landing:
+                    theta, which, j = first_crossing(
+                        prob, (arg_drag, arg_lift, new_drag, new_lift), (skip_drag, skip_lift),
+                        on_knot, h_try, y, y_new, K, n_stages, ytmp)
+                    if 1e-9 < theta < 1.0:
+                        # a knot inside the step: take it again, ending on the knot (the
+                        # full step counts as rejected: its work is discarded)
+                        landing = True
+                        landing_which = which
+                        landing_knot = j
+                        if not aimed:
+                            h_after_landing = h_try * factor
+                        h = theta * h_try
+                        rejected += 1
+                        continue
+                landed = landing or aimed
+                skip_drag = landing_knot if landing and landing_which == T_DRAG else NO_KNOT
+                skip_lift = landing_knot if landing and landing_which == T_LIFT else NO_KNOT
+                arg_drag = new_drag
+                arg_lift = new_lift
+                landing = False
             accepted += 1
             # events inside this step, in time order; the dense output is built only
             # for a step that may hold a firing (or when the caller keeps it)
@@ -289,7 +342,14 @@ def integrate_views(prob, method, controls, output, work):
                 g_old[e] = g_new[e]
                 r_old[e] = r_new[e]
             if adaptive:
+                # after a step shortened to end on a knot, go on with the width the
+                # controller had asked for before the knot cut it
                 h = h_try * factor
+                if landed:
+                    # the step was cut short to end on a knot: go on with at most the
+                    # width the controller had asked for, and across into the new piece
+                    # of the table (which may change faster) at most twice the cut step
+                    h = min(max(h, h_after_landing), max(2.0 * h_try, 0.1 * h_after_landing))
 
     stats[S_SAMPLES] = ns
     stats[S_EVENTS] = ne
