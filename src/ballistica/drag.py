@@ -14,7 +14,10 @@ Reynolds number Re = rho v D / mu (Eq. 23).  The models here:
 Interpolation of a table: monotone piecewise-cubic Hermite (PCHIP, Fritsch-Carlson),
 in ln Re -> ln C_D for Reynolds tables (C_D spans decades there) and in Mach -> C_D
 for Mach tables (which start at Mach 0).  PCHIP passes through every point, is C1,
-and never overshoots: between two points the value stays between theirs.
+and never overshoots: between two points the value stays between theirs.  Being only
+C1 at its knots, it would cost an integration step its order; the adaptive integrator
+therefore ends its steps on the knots (:mod:`ballistica.core.knots`), and a table flight
+is as accurate as a constant-C_D one at the same tolerance.
 
 Outside the table: by default the end value is held (``extrapolation="clamp"``)
 and :func:`ballistica.fly` warns with :class:`TableDomainWarning`, naming the range

@@ -130,13 +130,19 @@ def test_a_tolerance_tighter_than_the_integrator_raises_and_names_rtol():
     assert math.isfinite(best["angle_rad"])
 
 
-def test_table_drag_lofted_noise_is_reported_not_hidden():
-    """The rough-sphere table makes a lofted 86 deg shot's miss noisy at the 1e-7 m level
-    at the default rtol (see test_solve_drag.TABLE_DRAG): asking for 1 nm there must
-    raise, naming rtol, rather than return an angle that does not meet it."""
-    with pytest.raises(bl.NoSolutionError, match="rtol"):
-        solve.angles_through(target=("12.25 m", "0.91 m"), speed="30 m/s", body=bl.presets.get("seed-rigid-body"),
-                             environment=ENV, height="2.5 m", tolerance="1e-9 m", branch="lofted")
+def test_table_drag_lofted_shot_meets_a_nanometre():
+    """The rough-sphere table once made a lofted 86 deg shot's miss noisy at the 1e-7 m
+    level whatever the rtol (steps crossed the table's knots): asking for 1 nm raised even
+    at rtol 1e-12 ("reached 4.67e-07 m").  With steps that end on knots the solve meets 1 nm
+    at rtol 1e-12, and the answer flown again at rtol 1e-13 passes the target within it."""
+    body = bl.presets.get("seed-rigid-body")
+    (answer,) = solve.angles_through(target=("12.25 m", "0.91 m"), speed="30 m/s", body=body,
+                                     environment=ENV, height="2.5 m", tolerance="1e-9 m",
+                                     branch="lofted", rtol=1e-12)
+    assert answer.angle.m_as("deg") > 80.0
+    traj = bl.fly(bl.Launch(speed="30 m/s", angle=answer.angle, height="2.5 m"), body, ENV,
+                  until=[bl.CrossesPlane(x="12.25 m")], rtol=1e-13, atol=1e-13)
+    assert abs(traj.si.y[-1][1] - 0.91) <= 1e-9
 
 
 def test_unreachable_is_no_solution_not_input_error():

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from .engine_cases import ORACLE, cases, fingerprint
@@ -13,9 +14,28 @@ from .engine_cases import ORACLE, cases, fingerprint
 RECORDED = json.loads(ORACLE.read_text())
 
 
-@pytest.mark.parametrize("name", sorted(RECORDED))
+#: flights with a drag table: since steps end on the table's knots (core.knots) they are
+#: no longer the recorded engine's steps, which crossed knots with an error of up to
+#: about 1e3 rtol; they must agree with it to that error
+TABLE_CASES = {"rough_sphere_isa_wind": 1e-9, "bullet_g1": 1e-8}
+
+
+@pytest.mark.parametrize("name", sorted(set(RECORDED) - set(TABLE_CASES)))
 def test_flight_without_spin_is_bit_for_bit_the_recorded_engine(name):
     assert fingerprint(cases()[name]()) == RECORDED[name]
+
+
+@pytest.mark.parametrize("name", sorted(TABLE_CASES))
+def test_table_flight_without_spin_agrees_with_the_recorded_engine(name):
+    """The end state agrees with the recorded engine's to its error (relative), and the
+    step count differs: the steps end on the knots now."""
+    now = fingerprint(cases()[name]())
+    recorded = RECORDED[name]
+    end_now = np.array([float.fromhex(v) for v in now["y_last"]])
+    end_then = np.array([float.fromhex(v) for v in recorded["y_last"]])
+    scale = np.max(np.abs(end_then))
+    assert np.max(np.abs(end_now - end_then)) <= TABLE_CASES[name] * scale
+    assert now["sha256"] != recorded["sha256"]
 
 
 def test_lift_models_with_zero_spin_and_zero_rotation_change_nothing():

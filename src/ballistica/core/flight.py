@@ -22,6 +22,9 @@ Rules the loop keeps (the contract tests check):
    step stops with TABLE_DOMAIN;
 5. with ``C_NO_SAMPLES`` set only the start (slot 0) and the latest state (slot 1)
    are kept, and out_h[0] is the first accepted step: no buffer can fill up.
+6. with an adaptive method, no accepted step passes a knot of a drag or lift table
+   inside it (:mod:`.knots`): a step predicted to reach one is aimed at it, and a step
+   that passes one anyway is taken again, shorter, to end on it.
 
 :func:`run` is the plain-Python entry that allocates buffers and unpacks results.
 """
@@ -112,7 +115,9 @@ def integrate_views(prob, method, controls, output, work):
     store_samples = ctl[C_NO_SAMPLES] == 0.0
     adaptive = error_kind != ERROR_NONE
     # steps stop at the knots of the force tables (core.knots; not for a fixed step)
-    check_knots = adaptive and has_knots(prob)
+    knots_drag = adaptive and has_knots(prob, T_DRAG)
+    knots_lift = adaptive and has_knots(prob, T_LIFT)
+    check_knots = knots_drag or knots_lift
     examine_every_step = keep_dense  # sphere/speed events need every step's dense output
     for e in range(events.shape[0]):
         if is_nonlinear(events[e]):
@@ -178,8 +183,8 @@ def integrate_views(prob, method, controls, output, work):
         attempts = 0
         # knots: each table's argument at the step's start, the knot the step started
         # on (not a crossing), and the state of a step being taken again to land on one
-        arg_drag = table_argument(prob, y, T_DRAG) if check_knots else math.nan
-        arg_lift = table_argument(prob, y, T_LIFT) if check_knots else math.nan
+        arg_drag = table_argument(prob, y, T_DRAG) if knots_drag else math.nan
+        arg_lift = table_argument(prob, y, T_LIFT) if knots_lift else math.nan
         skip_drag = NO_KNOT
         skip_lift = NO_KNOT
         landing = False  # the step is being taken again to end on a knot: which one
@@ -242,8 +247,8 @@ def integrate_views(prob, method, controls, output, work):
                 after_rejection = False
             landed = False
             if check_knots:
-                new_drag = table_argument(prob, y_new, T_DRAG)
-                new_lift = table_argument(prob, y_new, T_LIFT)
+                new_drag = table_argument(prob, y_new, T_DRAG) if knots_drag else math.nan
+                new_lift = table_argument(prob, y_new, T_LIFT) if knots_lift else math.nan
                 if not landing:
                     theta, which, j = first_crossing(
                         prob, (arg_drag, arg_lift, new_drag, new_lift), (skip_drag, skip_lift),

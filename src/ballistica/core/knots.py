@@ -30,7 +30,13 @@ value and slope, the square of that fraction times the error of an unhandled cro
 the end knots of a table (where the held end value meets the last piece with a jump in
 slope) are always located exactly.
 
-Cost: a step per knot crossed.  Measured (G1 bullet, DOP853, rtol 1e-10): ...
+Cost: at least one step per knot crossed, plus the extra evaluation of an aimed step.
+Measured on the G1 bullet of ``python -m benchmarks --only batch`` (800 m/s flat, drops
+every 100 m to 1000 m, 30 knots of the G1 table crossed), DOP853 at the default rtol
+1e-10: 495 right-hand-side evaluations and a largest drop error of 4e-11 m against an
+rtol 1e-13 flight, where steps that crossed knots took 1532 evaluations for 1.5e-7 m.
+The test ``tests/flight/test_flight_knots.py`` holds every packaged table to within 10x
+the error of a constant C_D against an independent reference.
 
 Everything here is a pure function of a step's start, width and end, so a step can be
 replayed (dense output, :func:`ballistica.core.flight.dense_pieces`) to the last bit.
@@ -64,12 +70,21 @@ def on_knot_tolerance(rtol):
 
 
 @kernel
-def has_knots(prob):
-    """True when the right-hand side reads a table (drag against Re or Mach, lift against S)."""
+def has_knots(prob, which):
+    """True when the right-hand side reads table ``which`` (drag against Re or Mach, lift
+    against S) and the table is not one constant (whose pieces are all the same)."""
     p = prob.p
-    kind = int(p[P_DRAG_KIND])
-    return (kind == aero.DRAG_TABLE_RE or kind == aero.DRAG_TABLE_MACH
-            or int(p[P_LIFT_KIND]) == lift.LIFT_TABLE)
+    if which == T_DRAG:
+        kind = int(p[P_DRAG_KIND])
+        if kind != aero.DRAG_TABLE_RE and kind != aero.DRAG_TABLE_MACH:
+            return False
+    elif int(p[P_LIFT_KIND]) != lift.LIFT_TABLE:
+        return False
+    m = prob.table_len[which]
+    for j in range(m):
+        if prob.tables[which, 1, j] != prob.tables[which, 1, 0] or prob.tables[which, 2, j] != 0.0:
+            return True
+    return False
 
 
 @kernel
@@ -259,12 +274,13 @@ def hermite_state(h, y0, f0, y1, f1, theta, out):
 
 
 @kernel
-def crossing_theta(prob, which, knot, a0, a1, h, y0, f0, y1, f1, tmp):
+def crossing_theta(prob, which, knot, span, h, y0, f0, y1, f1, tmp):
     """theta in (0, 1) at which table ``which``'s argument reaches ``knot`` along the
     step's Hermite interpolant (Illinois regula falsi on a bracket whose ends have the
-    signs of a0 - knot and a1 - knot; tmp is a state-sized scratch array)."""
-    g0 = a0 - knot
-    g1 = a1 - knot
+    signs of a0 - knot and a1 - knot, span = (a0, a1); tmp is a state-sized scratch
+    array)."""
+    g0 = span[0] - knot
+    g1 = span[1] - knot
     lo = 0.0
     hi = 1.0
     side = 0
@@ -310,8 +326,8 @@ def first_crossing(prob, ends, skips, on_knot, h, y, y_new, K, n_stages, tmp):
         j = knot_crossed(prob, table, a0, a1, skips[table], on_knot)
         if j == NO_KNOT:
             continue
-        th = crossing_theta(prob, table, prob.tables[table, 0, j], a0, a1, h, y, K[0], y_new,
-                            K[n_stages], tmp)
+        th = crossing_theta(prob, table, prob.tables[table, 0, j], (a0, a1), h, y, K[0],
+                            y_new, K[n_stages], tmp)
         if th < theta:
             theta = th
             which = table
