@@ -117,13 +117,16 @@ def part_a() -> dict[str, Any]:
     ref = sweep.fly_arrays(Q_(speed[sub], "m/s"), Q_(angle[sub], "deg"), body, env,
                            height="2.5 m", rtol=1e-13, atol=1e-13)["range_m"]
     rows = []
-    for rtol in (1e-10, 1e-8, 1e-6):
-        med, best, cols = _timed(lambda r=rtol: sweep.fly_arrays(
-            Q_(speed, "m/s"), Q_(angle, "deg"), body, env, height="2.5 m", rtol=r, atol=r),
-            warm=lambda r=rtol: sweep.fly_arrays(Q_(speed[:100], "m/s"), Q_(angle[:100], "deg"),
-                                                 body, env, height="2.5 m", rtol=r, atol=r))
+    for method, rtol in (("dop853", 1e-10), ("dop853", 1e-8), ("dop853", 1e-6),
+                         ("dopri5", 1e-8), ("dopri5", 1e-6)):
+        med, best, cols = _timed(lambda r=rtol, m=method: sweep.fly_arrays(
+            Q_(speed, "m/s"), Q_(angle, "deg"), body, env, height="2.5 m", rtol=r, atol=r,
+            method=m),
+            warm=lambda r=rtol, m=method: sweep.fly_arrays(
+                Q_(speed[:100], "m/s"), Q_(angle[:100], "deg"), body, env, height="2.5 m",
+                rtol=r, atol=r, method=m))
         err = np.max(np.abs(cols["range_m"][sub] - ref))
-        rows.append({"row": f"batch kernel, rtol = atol = {rtol:g}", "n": N_FLIGHTS,
+        rows.append({"row": f"batch kernel, {method} rtol = atol = {rtol:g}", "n": N_FLIGHTS,
                      "median_s": med, "min_s": best, "cpu_s": _CPU[0], "range_error_m": float(err),
                      "mean_steps": float(cols["steps"].mean()), "measured": True})
     launches = [bl.Launch(speed=Q_(float(v), "m/s"), angle=Q_(float(a), "deg"), height="2.5 m")
