@@ -60,11 +60,45 @@ def _positive_float(value: Any, field: str) -> float:
 
 
 _last_setup: tuple = ()  #: (key, setup) of the latest call: every object in it is immutable
+_SETUPS: dict = {}  #: setup by equal key (options of plain types): objects rebuilt per call
+_SETUPS_SIZE = 256  # oldest dropped first
 
 
 def _remember(key: tuple, setup: tuple) -> None:
     global _last_setup
     _last_setup = (key, setup)
+
+
+def _cached_setup(key: tuple) -> tuple:
+    """The setup of ``key`` (:func:`_setup`, plus the body's validity bounds when the
+    flight's samples must be checked against them): by identity with the latest call,
+    else by equality with an earlier call whose options had plain types (str or None
+    for the quantities, numbers for the tolerances, an int ``max_steps``: equal keys of
+    these types validate and lower alike), else built."""
+    body, environment, until, method, rtol, atol, max_steps, t_max, max_step, step, dense = key
+    plain = (type(max_steps) is int and type(rtol) in _NUMBER and type(atol) in _NUMBER
+             and type(method) is str and type(dense) is bool and type(step) is str
+             and (t_max is None or type(t_max) is str)
+             and (max_step is None or type(max_step) is str))
+    typed = (key, type(rtol), type(atol)) if plain else None
+    if typed is not None:
+        try:
+            setup = _SETUPS.get(typed)
+        except TypeError:  # an unhashable argument (e.g. a list of events)
+            typed, setup = None, None
+        if setup is not None:
+            return setup
+    setup = _setup(*key)
+    setup = setup + (_bounds(body) if body is not None and _environment_has_air(environment)
+                     else None,)
+    if typed is not None:
+        if len(_SETUPS) >= _SETUPS_SIZE:
+            del _SETUPS[next(iter(_SETUPS))]
+        _SETUPS[typed] = setup
+    return setup
+
+
+_NUMBER = (float, int)
 
 
 def _setup(body: Body | None, environment: Environment | None, until: Any, method: str,
@@ -129,21 +163,27 @@ def fly(launch: Launch, body: Body | None = None, environment: Environment | Non
     """
     if not isinstance(launch, Launch):
         raise InputError("launch", launch, "a Launch(speed=..., angle=..., height=...)")
-    key = (body, environment, until, method, rtol, atol, max_steps, t_max, max_step, step,
-           keep_dense)
     last = _last_setup
-    if len(last) == 2 and all(a is b for a, b in zip(key, last[0])):
-        force, specs, problem, t_max_s = last[1]  # the same objects as the last call
+    if last and (k := last[0])[0] is body and k[1] is environment and k[2] is until \
+            and k[3] is method and k[4] is rtol and k[5] is atol and k[6] is max_steps \
+            and k[7] is t_max and k[8] is max_step and k[9] is step and k[10] is keep_dense:
+        setup = last[1]  # the same objects as the last call
     else:
-        force, specs, problem, t_max_s = _setup(*key)
-        _remember(key, (force, specs, problem, t_max_s))
-    raw = problem.fly(launch)
+        key = (body, environment, until, method, rtol, atol, max_steps, t_max, max_step, step,
+               keep_dense)
+        setup = _cached_setup(key)
+        _remember(key, setup)
+    force, specs, problem, t_max_s, bounds = setup
+    if bounds is None:
+        raw = problem.fly(launch)
+    else:  # the samples' Re, Mach and spin-factor extremes come with the flight
+        raw, extremes = problem.fly_with_extremes(launch)
     traj = Trajectory(raw, problem.handle, event_specs=specs, max_steps=max_steps,
                       t_max=t_max_s)
-    if raw.domain_flags and force.drag is not None and not force.table_error:
+    if force.drag is not None and not force.table_error and raw.domain_flags:
         _warn_table_domain(force.drag, traj)
-    if body is not None and _environment_has_air(environment):
-        _check_model_ranges(body, traj)
+    if bounds is not None:
+        _check_model_ranges(body, traj, bounds, extremes)
     if raise_on_failure and raw.status != _EVENT:
         message = traj.message
         if traj.status == Status.TABLE_DOMAIN:
@@ -196,14 +236,13 @@ def _bounds(body: Body) -> tuple[float, float, float, float, float] | None:
     return (re_lo, re_hi, mach, s_lo, s_hi) if stated else None
 
 
-def _check_model_ranges(body: Body, traj: Trajectory) -> None:
+def _check_model_ranges(body: Body, traj: Trajectory, bounds: tuple, extremes: np.ndarray) -> None:
     """Warn (ModelRangeWarning) and note in the summary each validity range of the body's
-    drag and lift models that the flight's samples left (one compiled pass over the
-    samples; the messages are built only when a range was left)."""
-    bounds = _bounds(body)
-    if bounds is None:
-        return
-    re_min, re_max, mach_max, s_min, s_max = traj._handle.extremes(traj._raw.y)
+    drag and lift models (``bounds``, :func:`_bounds` of the body) that the flight's
+    samples left (``extremes``: Re min, Re max, Mach max, S min, S max over the samples,
+    taken in the flight's compiled call; the messages are built only when a range was
+    left)."""
+    re_min, re_max, mach_max, s_min, s_max = extremes.tolist()
     if not math.isfinite(re_min):
         return
     spinning = s_max > 0.0
