@@ -80,8 +80,8 @@ class Body:
             raise InputError("body.spin_drag", spin_drag, "a SpinDrag")
         if spin_decay is not None and not isinstance(spin_decay, spin_models.SpinDecay):
             raise InputError("body.spin_decay", spin_decay, "a SpinDecay")
-        object.__setattr__(self, "_spin_drag", spin_drag or spin_models.SpinDrag())
-        object.__setattr__(self, "_spin_decay", spin_decay or spin_models.SpinDecay())
+        object.__setattr__(self, "_spin_drag", spin_drag or spin_models.NO_SPIN_DRAG)
+        object.__setattr__(self, "_spin_decay", spin_decay or spin_models.NO_SPIN_DECAY)
         object.__setattr__(self, "_name", name)
         object.__setattr__(self, "_source", source)
         object.__setattr__(self, "_hash", hash((self._si, self._drag, self._lift, self._spin_drag,

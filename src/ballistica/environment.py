@@ -61,11 +61,12 @@ class Air:
         rho = to_si(density, "density", "environment.air.density")
         mu = to_si(viscosity, "viscosity", "environment.air.viscosity")
         a = to_si(speed_of_sound, "speed", "environment.air.speed_of_sound")
-        for name, value, given in (("density", rho, density), ("viscosity", mu, viscosity),
-                                   ("speed_of_sound", a, speed_of_sound)):
-            if value <= 0.0:
-                raise InputError(f"environment.air.{name}", given,
-                                 f"a {name.replace('_', ' ')} > 0")
+        if not (rho > 0.0 and mu > 0.0 and a > 0.0):
+            for name, value, given in (("density", rho, density), ("viscosity", mu, viscosity),
+                                       ("speed_of_sound", a, speed_of_sound)):
+                if value <= 0.0:
+                    raise InputError(f"environment.air.{name}", given,
+                                     f"a {name.replace('_', ' ')} > 0")
         object.__setattr__(self, "_si", AirSI(False, rho, mu, a, 0.0, 0.0))
         object.__setattr__(self, "_label", "")  # written by describe() (formatting is slow)
 

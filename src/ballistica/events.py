@@ -34,7 +34,17 @@ _UNIT_OF = {"x": "length", "y": "length", "z": "length", "vx": "speed", "vy": "s
             "vz": "speed", "speed": "speed", "t": "time"}
 
 
-def _direction(value: Any, field_name: str) -> float:
+def _direction(value: Any, name: str) -> float:
+    """The sign of a ``direction`` given as a name or -1, 0, 1 (``name``: the event's,
+    for the field of the error)."""
+    if type(value) is str:
+        sign = _DIRECTIONS.get(value)
+        if sign is not None:
+            return sign
+    return _direction_slow(value, f"{name}.direction")
+
+
+def _direction_slow(value: Any, field_name: str) -> float:
     if isinstance(value, (int, float)) and value in (-1, 0, 1):
         return float(value)
     if isinstance(value, str) and value.lower() in _DIRECTIONS:
@@ -94,8 +104,13 @@ class CrossesPlane(Event):
     _dir: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        given = [(axis, v) for axis, v in (("x", self.x), ("y", self.y), ("z", self.z))
-                 if v is not None]
+        given = []
+        if self.x is not None:
+            given.append(("x", self.x))
+        if self.y is not None:
+            given.append(("y", self.y))
+        if self.z is not None:
+            given.append(("z", self.z))
         if self.normal is not None or self.point is not None:
             if given or self.normal is None or self.point is None:
                 raise InputError(f"{self.name}.normal", self.normal,
@@ -114,7 +129,7 @@ class CrossesPlane(Event):
                              "exactly one of x=, y=, z= (or normal= with point=)")
         object.__setattr__(self, "_n", n if isinstance(n, tuple) else tuple(float(v) for v in n))
         object.__setattr__(self, "_c", c)
-        object.__setattr__(self, "_dir", _direction(self.direction, f"{self.name}.direction"))
+        object.__setattr__(self, "_dir", _direction(self.direction, self.name))
 
     @property
     def unit_normal(self) -> tuple[float, float, float]:
@@ -208,7 +223,7 @@ class Threshold(Event):
             object.__setattr__(self, "name", f"threshold_{self.variable}")
         object.__setattr__(self, "_v", to_si(self.value, _UNIT_OF[self.variable],
                                              f"{self.name}.value"))
-        object.__setattr__(self, "_dir", _direction(self.direction, f"{self.name}.direction"))
+        object.__setattr__(self, "_dir", _direction(self.direction, self.name))
 
     @property
     def value_si(self) -> float:

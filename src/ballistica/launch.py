@@ -226,7 +226,8 @@ class Launch:
     def __post_init__(self) -> None:
         speed, angle, height, position, azimuth = (self.speed, self.angle, self.height,
                                                    self.position, self.azimuth)
-        object.__setattr__(self, "spin", Spin.from_spec(self.spin, "launch.spin"))
+        if self.spin is not None:
+            object.__setattr__(self, "spin", Spin.from_spec(self.spin, "launch.spin"))
         v = to_si(speed, "speed", "launch.speed")
         check_speed(v, "launch.speed", speed)
         theta = check_angle(to_si(angle, "angle", "launch.angle"), "launch.angle", angle)

@@ -113,6 +113,9 @@ class NoLift(LiftModel):
         return "no lift"
 
 
+NO_LIFT = NoLift()  #: a body's default lift model
+
+
 class NathanLift(LiftModel):
     """Baseball: C_L = 1.120 S / (0.583 + 2.333 S) (A. M. Nathan's trajectory calculator;
     Nathan 2008, Am. J. Phys. 76(2) 119: fitted to S 0.09-0.595, Re 1.1e5-2.4e5)."""
@@ -255,7 +258,7 @@ def lift_from_spec(spec: Any, field: str = "body.lift") -> LiftModel:
     if isinstance(spec, LiftModel):
         return spec
     if spec is None:
-        return NoLift()
+        return NO_LIFT
     if isinstance(spec, str):
         key = spec.strip().lower()
         if key in _LIFT_NAMES:
@@ -284,7 +287,7 @@ class SpinDrag(_Frozen):
     * ``SpinDrag("none")``: unchanged.
     """
 
-    __slots__ = ("_kind", "_coefficient", "_source")
+    __slots__ = ("_kind", "_coefficient", "_source", "_hash")
 
     def __init__(self, kind: str = "none", coefficient: float = 0.0, source: str = ""):
         if kind not in _SPIN_DRAG_KINDS:
@@ -292,7 +295,8 @@ class SpinDrag(_Frozen):
         if isinstance(coefficient, bool) or not isinstance(coefficient, (int, float)) or \
                 not math.isfinite(coefficient):
             raise InputError("body.spin_drag.coefficient", coefficient, "a finite plain number")
-        _set(self, _kind=kind, _coefficient=float(coefficient), _source=source)
+        _set(self, _kind=kind, _coefficient=float(coefficient), _source=source,
+             _hash=hash((SpinDrag, kind, float(coefficient))))  # immutable: once
 
     @property
     def kind(self) -> str:
@@ -324,10 +328,13 @@ class SpinDrag(_Frozen):
             self._kind, self._coefficient)
 
     def __hash__(self) -> int:
-        return hash((SpinDrag, self._kind, self._coefficient))
+        return self._hash
 
     def __repr__(self) -> str:
         return f"SpinDrag({self._kind!r}, {self._coefficient!r})"
+
+
+NO_SPIN_DRAG = SpinDrag()  #: spin leaves C_D unchanged (a body's default)
 
 
 # ----------------------------------------------------------------------- spin decay
@@ -343,12 +350,13 @@ class SpinDecay(_Frozen):
     * ``SpinDecay()``: none.
     """
 
-    __slots__ = ("_kind", "_parameter", "_source")
+    __slots__ = ("_kind", "_parameter", "_source", "_hash")
 
     def __init__(self, kind: str = "none", parameter: float = 0.0, source: str = ""):
         if kind not in ("none", "exponential", "torque"):
             raise InputError("spin_decay.kind", kind, "'none', 'exponential' or 'torque'")
-        _set(self, _kind=kind, _parameter=float(parameter), _source=source)
+        _set(self, _kind=kind, _parameter=float(parameter), _source=source,
+             _hash=hash((SpinDecay, kind, float(parameter))))  # immutable: once
 
     @classmethod
     def exponential(cls, time_constant: QuantityLike, source: str = "") -> "SpinDecay":
@@ -394,10 +402,13 @@ class SpinDecay(_Frozen):
             self._kind, self._parameter)
 
     def __hash__(self) -> int:
-        return hash((SpinDecay, self._kind, self._parameter))
+        return self._hash
 
     def __repr__(self) -> str:
         return f"SpinDecay({self._kind!r}, {self._parameter!r})"
+
+
+NO_SPIN_DECAY = SpinDecay()  #: the spin rate stays as launched (a body's default)
 
 
 def _inverse_length(value: Any, field: str) -> float:

@@ -171,14 +171,25 @@ def _is_angle_unit(name: str) -> bool:
 def to_si(value: Any, dimension: str, field: str) -> float:
     """Convert a scalar quantity-like ``value`` to a finite SI float."""
     if isinstance(value, str):
-        return _string_to_si(value, dimension, field)
+        si = _SI_OF_STRING.get((value, dimension))
+        return _string_to_si(value, dimension, field) if si is None else si
     return _quantity_to_si(value, dimension, field)
 
 
-@lru_cache(maxsize=4096)
+#: (string, dimension) -> its SI float, for the strings that converted (strings are
+#: immutable and repeat: the same "30 m/s" in a loop; parsing one costs ~20 us).  The
+#: field is not part of the key: it only names the field in an error, and a string
+#: that fails is never stored, so it fails again, naming the field of that call.
+_SI_OF_STRING: dict[tuple[str, str], float] = {}
+_SI_OF_STRING_SIZE = 4096  # the oldest entry goes first when full
+
+
 def _string_to_si(value: str, dimension: str, field: str) -> float:
-    # strings repeat (the same "30 m/s" in a loop); parsing them costs ~20 us each
-    return _quantity_to_si(value, dimension, field)
+    si = _quantity_to_si(value, dimension, field)
+    if len(_SI_OF_STRING) >= _SI_OF_STRING_SIZE:
+        del _SI_OF_STRING[next(iter(_SI_OF_STRING))]
+    _SI_OF_STRING[(value, dimension)] = si
+    return si
 
 
 def _quantity_to_si(value: Any, dimension: str, field: str) -> float:
