@@ -57,18 +57,44 @@ def test_package_is_typed():
     assert (Path(ballistica.__file__).parent / "py.typed").exists()
 
 
+def _compiled_functions() -> dict[str, int]:
+    """Every numba-compiled function of the package, found at run time (decorated with
+    jit/kernel/view, with numba.njit directly, parallel or not, or compiled by a call
+    such as ``search._parallel(f)``): "module:name" -> its number of parameters."""
+    import importlib
+    import inspect
+    import pkgutil
+
+    import numba.core.registry
+
+    import ballistica
+
+    found = {}
+    src = Path(ballistica.__file__).parent
+    for info in pkgutil.walk_packages([str(src)], "ballistica."):
+        path = src.joinpath(*info.name.split(".")[1:])
+        path = path / "__init__.py" if info.ispkg else path.with_suffix(".py")
+        if "numba" not in path.read_text(encoding="utf-8") and "_jit" not in \
+                path.read_text(encoding="utf-8"):
+            continue  # compiles nothing (and may need an optional dependency)
+        module = importlib.import_module(info.name)
+        for name, value in vars(module).items():
+            if isinstance(value, numba.core.registry.CPUDispatcher) and \
+                    value.py_func.__module__ == info.name:
+                found[f"{info.name}:{name}"] = len(inspect.signature(value.py_func).parameters)
+    return found
+
+
 def test_no_compiled_function_takes_more_than_ten_arguments():
     """The core's entry points take a few named structures or packed arrays (issue 7):
-    every numba-compiled function in the package has at most ten parameters."""
-    import ast
-
-    src = Path(__file__).resolve().parents[1] / "src" / "ballistica"
-    wide = []
-    for path in src.rglob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.FunctionDef) and any(
-                    isinstance(d, ast.Name) and d.id in ("jit", "kernel", "view")
-                    for d in node.decorator_list):
-                if len(node.args.args) > 10:
-                    wide.append(f"{path.name}:{node.name} ({len(node.args.args)})")
+    every numba-compiled function in the package, the parallel batch drivers included,
+    has at most ten parameters."""
+    found = _compiled_functions()
+    # the scan sees every kind of compiled function (else it could pass by seeing none)
+    for name in ("ballistica.core.batch:fly_many", "ballistica.core.batch:fly_many_paths",
+                 "ballistica.core.batch:closest_approach_many", "ballistica.core.flight:integrate",
+                 "ballistica.core.layout:problem_view", "ballistica.core.rhs:rhs",
+                 "ballistica.search:_flat_roots_many"):
+        assert name in found, name
+    wide = sorted(f"{name} ({n})" for name, n in found.items() if n > 10)
     assert wide == []

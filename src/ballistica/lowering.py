@@ -421,10 +421,11 @@ def fly_paths(problem: FlightProblem, first: int, starts: np.ndarray, params: np
     n = starts.shape[0]
     path_t = np.empty((n, points))
     path_y = np.empty((n, points, N_STATE))
-    core_batch.fly_many_paths(problem.static, problem.index, starts, params,
-                              np.ascontiguousarray(t_end, dtype=float), first,
+    rows = lay.BatchRows(starts, params, _event_override(None, int(problem.index[lay.I_EVENTS])))
+    paths = lay.BatchPaths(np.ascontiguousarray(t_end, dtype=float), int(first), path_t, path_y)
+    core_batch.fly_many_paths(problem.static, problem.index, rows,
                               numba.get_num_threads() if threads is None else int(threads),
-                              path_t, path_y)
+                              paths)
     return (path_t, path_y[:, :, lay.S_POSITION: lay.S_POSITION + 3],
             path_y[:, :, lay.S_VELOCITY: lay.S_VELOCITY + 3])
 
@@ -449,12 +450,13 @@ def closest_approaches(problem: FlightProblem, starts: np.ndarray, params: np.nd
     points = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
     n = starts.shape[0]
     out_t, out_d = np.empty(n), np.empty(n)
-    core_batch.closest_approach_many(problem.static, problem.index, starts, params,
-                                     _event_override(events, int(problem.index[lay.I_EVENTS])),
-                                     np.ascontiguousarray(accepted, dtype=np.int64), points,
-                                     int(samples), int(steps),
+    rows = lay.BatchRows(starts, params,
+                         _event_override(events, int(problem.index[lay.I_EVENTS])))
+    closest = lay.BatchClosest(np.ascontiguousarray(accepted, dtype=np.int64), points,
+                               int(samples), int(steps), out_t, out_d)
+    core_batch.closest_approach_many(problem.static, problem.index, rows,
                                      numba.get_num_threads() if threads is None else int(threads),
-                                     out_t, out_d)
+                                     closest)
     return out_t, out_d
 
 
@@ -514,21 +516,19 @@ def fly_batch(problem: FlightProblem, starts: np.ndarray, params: np.ndarray,
             or params.shape[0] not in (1, starts.shape[0]):
         raise ValueError("fly_batch: starts (N, 1 + N_STATE) and params (N or 1, N_PARAMS)")
     n_events = int(problem.index[lay.I_EVENTS])
-    out = core_batch.new_outputs(starts.shape[0], n_events)
-    core_batch.fly_many(problem.static, problem.index, starts, params,
-                        _event_override(events, n_events),
-                        numba.get_num_threads() if threads is None else int(threads),
-                        out["status"], out["end"], out["ev_t"], out["ev_y"], out["ev_count"],
-                        out["last_terminal"], out["stats"])
+    out = lay.batch_output(starts.shape[0], n_events)
+    core_batch.fly_many(problem.static, problem.index,
+                        lay.BatchRows(starts, params, _event_override(events, n_events)),
+                        numba.get_num_threads() if threads is None else int(threads), out)
     p, v = 1 + lay.S_POSITION, 1 + lay.S_VELOCITY
-    ey = out["ev_y"]
-    return BatchFlights(out["status"], out["end"][:, 0], out["end"][:, p: p + 3],
-                        out["end"][:, v: v + 3], out["ev_t"],
+    ey = out.ev_y
+    return BatchFlights(out.status, out.end[:, 0], out.end[:, p: p + 3],
+                        out.end[:, v: v + 3], out.ev_t,
                         ey[:, :, lay.S_POSITION: lay.S_POSITION + 3],
-                        ey[:, :, lay.S_VELOCITY: lay.S_VELOCITY + 3], out["ev_count"],
-                        out["last_terminal"], out["stats"][:, lay.S_ACCEPTED],
-                        out["stats"][:, lay.S_REJECTED], out["stats"][:, lay.S_NFEV],
-                        out["stats"][:, lay.S_DOMAIN_FLAGS])
+                        ey[:, :, lay.S_VELOCITY: lay.S_VELOCITY + 3], out.ev_count,
+                        out.last_terminal, out.stats[:, lay.S_ACCEPTED],
+                        out.stats[:, lay.S_REJECTED], out.stats[:, lay.S_NFEV],
+                        out.stats[:, lay.S_DOMAIN_FLAGS])
 
 
 # --- a search's miss flights ---------------------------------------------------------------------

@@ -17,6 +17,12 @@ state) and the number of firings of each event, the index of the last terminal e
 that fired (``NO_EVENT`` if none) and the statistics (layout ``S_*``).  A flight with
 more event firings than the problem's event capacity reports ``BUFFER_FULL``; the
 caller flies it again on its own with growing buffers.
+
+The parallel drivers take the packed problem and a few named structures of
+:mod:`.layout` (as the single flight does): :class:`~.layout.BatchRows` (each
+flight's start, parameter and event rows) and one output structure each
+(:class:`~.layout.BatchOutput`, :class:`~.layout.BatchPaths`,
+:class:`~.layout.BatchClosest`).
 """
 
 from __future__ import annotations
@@ -33,7 +39,8 @@ from .flight import dense_pieces_views, integrate_views
 from .layout import (E_TERMINAL, I_CAPACITY, I_EVENT_CAPACITY, I_EVENTS, I_N_TOTAL, N_STATE,
                      N_STATS, S_EVENTS, S_SAMPLES)
 
-__all__ = ["fly_many", "fly_many_paths", "fill_starts", "chunk_bounds", "new_outputs", "NO_EVENT", "CHUNKS_PER_THREAD"]
+__all__ = ["fly_many", "fly_many_paths", "closest_approach_many", "fill_starts", "chunk_bounds",
+           "NO_EVENT", "CHUNKS_PER_THREAD"]
 
 NO_EVENT = -1  #: ``last_terminal`` of a flight that no terminal event ended
 BUFFER_FULL_CODE = _status.BUFFER_FULL
@@ -51,20 +58,22 @@ def chunk_bounds(n, n_threads):
 
 
 @numba.njit(parallel=True, cache=True, nogil=True, error_model="numpy")
-def fly_many(static, index, starts, params, events, n_threads, status, end, ev_t, ev_y,
-             ev_count, last_terminal, stats):
-    """Fly flight i from starts[i] = [t0 | y0] with the parameter slots params[i]
-    (params[0] for every flight when ``params`` has one row); write row i of the
-    outputs.
+def fly_many(static, index, rows, n_threads, output):
+    """Fly flight i from rows.starts[i] = [t0 | y0] with the parameter slots
+    rows.params[i] (row 0 for every flight when ``params`` has one row); write row i
+    of ``output`` (:class:`.layout.BatchOutput`).
 
     ``static``/``index`` are one flight's packed problem (its own parameter slots are
-    replaced by params[i], its event rows by events[i] when ``events`` (N or 1, E,
-    EV_WIDTH) has rows: flights whose events differ only in their values, a net at
-    another distance, share one call) with C_NO_SAMPLES set and a sample capacity of 2.
-    Outputs: ``status`` (N,), ``end`` (N, 1 + N_STATE) = (t, state), ``ev_t`` (N, E)
-    and ``ev_y`` (N, E, N_STATE) the first firing of each event (NaN when it did not
-    fire), ``ev_count`` (N, E), ``last_terminal`` (N,) and ``stats`` (N, N_STATS).
+    replaced by the flight's parameter row, its event rows by rows.events[i] when
+    ``events`` (N or 1, E, EV_WIDTH) has rows: flights whose events differ only in
+    their values, a net at another distance, share one call) with C_NO_SAMPLES set and
+    a sample capacity of 2.  ``rows`` is a :class:`.layout.BatchRows`.  Output: the
+    status, the end (t, state), the first firing of each event (NaN when it did not
+    fire) and the number of its firings, the last terminal event and the statistics.
     """
+    starts, params, events = rows.starts, rows.params, rows.events
+    status, end, ev_t, ev_y = output.status, output.end, output.ev_t, output.ev_y
+    ev_count, last_terminal, stats = output.ev_count, output.last_terminal, output.stats
     n_flights = starts.shape[0]
     n_ev = index[I_EVENTS]
     cap, cap_ev = index[I_CAPACITY], index[I_EVENT_CAPACITY]
@@ -73,21 +82,21 @@ def fly_many(static, index, starts, params, events, n_threads, status, end, ev_t
         out = np.empty(lay.output_size(cap, cap_ev, False))
         iout = np.zeros(N_STATS + cap_ev, dtype=np.int64)
         work = np.empty(lay.work_size(index[I_N_TOTAL], n_ev))
-        output = lay.output_view(out, iout, cap, cap_ev, False)
+        flight = lay.output_view(out, iout, cap, cap_ev, False)
         work_v = lay.work_view(work, index[I_N_TOTAL], n_ev)
         method = lay.method_view(static, index)
         controls = lay.controls_view(static, index)
         for i in range(bounds[c], bounds[c + 1]):
             prob = row_problem(static, index, starts[i], params, events, i)
-            code = integrate_views(prob, method, controls, output, work_v)
+            code = integrate_views(prob, method, controls, flight, work_v)
             status[i] = code
-            st_row = output.stats
+            st_row = flight.stats
             for k in range(N_STATS):
                 stats[i, k] = st_row[k]
             slot = st_row[S_SAMPLES] - 1
-            end[i, 0] = output.t[slot]
+            end[i, 0] = flight.t[slot]
             for k in range(N_STATE):
-                end[i, 1 + k] = output.y[slot, k]
+                end[i, 1 + k] = flight.y[slot, k]
             for e in range(n_ev):
                 ev_count[i, e] = 0
                 ev_t[i, e] = math.nan
@@ -95,11 +104,11 @@ def fly_many(static, index, starts, params, events, n_threads, status, end, ev_t
                     ev_y[i, e, k] = math.nan
             last = NO_EVENT
             for j in range(st_row[S_EVENTS]):
-                e = output.ev_index[j]
+                e = flight.ev_index[j]
                 if ev_count[i, e] == 0:
-                    ev_t[i, e] = output.ev_t[j]
+                    ev_t[i, e] = flight.ev_t[j]
                     for k in range(N_STATE):
-                        ev_y[i, e, k] = output.ev_y[j, k]
+                        ev_y[i, e, k] = flight.ev_y[j, k]
                 ev_count[i, e] += 1
                 if prob.events[e, E_TERMINAL] != 0.0:
                     last = e
@@ -107,15 +116,17 @@ def fly_many(static, index, starts, params, events, n_threads, status, end, ev_t
 
 
 @numba.njit(parallel=True, cache=True, nogil=True, error_model="numpy")
-def fly_many_paths(static, index, starts, params, t_end, first_path_event, n_threads,
-                   path_t, path_y):
-    """Points along each flight: flight i again, with the time events
-    ``first_path_event`` ... (K - 2 rows of ``static``, EV_TIME, not terminal) set to
-    t_end[i] * k / (K - 1), k = 1 .. K - 2, so they fire at evenly spaced times; time
-    events change what is recorded, never a step, so the flight is the same.
-    path_t (N, K) and path_y (N, K, N_STATE) get the start, those points (their
-    located times and states) and the end; a point that did not fire (a flight that
-    failed) stays NaN."""
+def fly_many_paths(static, index, rows, n_threads, paths):
+    """Points along each flight (``paths``, a :class:`.layout.BatchPaths`): flight i
+    again (rows.starts[i], rows.params[i] or row 0 for all; the packed event rows),
+    with the time events ``paths.first_event`` ... (K - 2 rows of ``static``, EV_TIME,
+    not terminal) set to t_end[i] * k / (K - 1), k = 1 .. K - 2, so they fire at evenly
+    spaced times; time events change what is recorded, never a step, so the flight is
+    the same.  paths.t (N, K) and paths.y (N, K, N_STATE) get the start, those points
+    (their located times and states) and the end; a point that did not fire (a flight
+    that failed) stays NaN."""
+    starts, params = rows.starts, rows.params
+    t_end, first_path_event, path_t, path_y = paths.t_end, paths.first_event, paths.t, paths.y
     n_flights = starts.shape[0]
     n_ev = index[I_EVENTS]
     cap, cap_ev = index[I_CAPACITY], index[I_EVENT_CAPACITY]
@@ -239,13 +250,18 @@ def _closest(t, y, h, q, degree, point, samples, steps):
 
 
 @numba.njit(parallel=True, cache=True, nogil=True, error_model="numpy")
-def closest_approach_many(static, index, starts, params, events, accepted, points, samples,
-                          steps, n_threads, out_t, out_d):
-    """The closest approach of flight i to points[i] (or points[0] for all): flight i
-    again with its samples (``static``/``index`` of a flight that stores them; its
-    ``accepted`` steps from a first pass size the buffers), its dense output rebuilt
-    step by step as for a Trajectory, then the search of
-    ``ballistica.scenario.closest_approach``.  out_t, out_d: time [s] and distance [m]."""
+def closest_approach_many(static, index, rows, n_threads, closest):
+    """The closest approach of flight i to closest.points[i] (or points[0] for all):
+    flight i again (``rows``, a :class:`.layout.BatchRows`) with its samples
+    (``static``/``index`` of a flight that stores them; its ``accepted`` steps from a
+    first pass size the buffers), its dense output rebuilt step by step as for a
+    Trajectory, then the search of ``ballistica.scenario.closest_approach``
+    (``closest.samples`` times, ``closest.steps`` refining steps).  Into closest.t and
+    closest.d: time [s] and distance [m] (a :class:`.layout.BatchClosest`)."""
+    starts, params, events = rows.starts, rows.params, rows.events
+    accepted, points, samples, steps = closest.accepted, closest.points, closest.samples, \
+        closest.steps
+    out_t, out_d = closest.t, closest.d
     n_flights = starts.shape[0]
     n_ev = index[I_EVENTS]
     cap_ev = index[I_EVENT_CAPACITY]
@@ -313,16 +329,3 @@ def fill_starts(x0, y0, z0, speed, angle, azimuth, starts):
         starts[i, 1 + lay.S_VELOCITY] = v * c * math.cos(psi)
         starts[i, 2 + lay.S_VELOCITY] = v * math.sin(a)
         starts[i, 3 + lay.S_VELOCITY] = v * c * math.sin(psi)
-
-
-def new_outputs(n_flights: int, n_events: int) -> dict[str, np.ndarray]:
-    """Output arrays of :func:`fly_many` for ``n_flights`` with ``n_events`` event rows."""
-    return {
-        "status": np.empty(n_flights, dtype=np.int64),
-        "end": np.empty((n_flights, 1 + N_STATE)),
-        "ev_t": np.empty((n_flights, n_events)),
-        "ev_y": np.empty((n_flights, n_events, N_STATE)),
-        "ev_count": np.empty((n_flights, n_events), dtype=np.int64),
-        "last_terminal": np.empty(n_flights, dtype=np.int64),
-        "stats": np.empty((n_flights, N_STATS), dtype=np.int64),
-    }

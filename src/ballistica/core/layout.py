@@ -237,6 +237,58 @@ class Aim(NamedTuple):
     settings: np.ndarray    #: X_XTOL (argument tolerance), X_FTOL (miss), X_MAX_EVALS
 
 
+# --- a batch of flights (core.batch): what goes in and what comes out, per flight ---------------
+class BatchRows(NamedTuple):
+    """Each flight's own inputs: row i of each array, or row 0 for every flight when an
+    array has one row (``events`` may also have none: the packed event rows for all)."""
+
+    starts: np.ndarray      #: (N, 1 + N_STATE) start rows [t0 | y0]
+    params: np.ndarray      #: (N or 1, N_PARAMS) parameter slots P_*
+    events: np.ndarray      #: (N or 1 or 0, n_events, EV_WIDTH) event rows
+
+
+class BatchOutput(NamedTuple):
+    """What each flight of a batch ends with (row i: flight i)."""
+
+    status: np.ndarray         #: (N,) int status codes
+    end: np.ndarray            #: (N, 1 + N_STATE) (t, state) at the end
+    ev_t: np.ndarray           #: (N, n_events) first firing of each event (NaN: none)
+    ev_y: np.ndarray           #: (N, n_events, N_STATE) the state there
+    ev_count: np.ndarray       #: (N, n_events) int firings of each event
+    last_terminal: np.ndarray  #: (N,) int the last terminal event that fired, or -1
+    stats: np.ndarray          #: (N, N_STATS) int statistics (slots S_*)
+
+
+class BatchPaths(NamedTuple):
+    """Points evenly spaced in time along each flight of a batch (row i: flight i)."""
+
+    t_end: np.ndarray       #: (N,) time at the end of each flight [s] (from a first pass)
+    first_event: int        #: the first of the K - 2 time events that mark the points
+    t: np.ndarray           #: (N, K) times [s] of the start, the points and the end
+    y: np.ndarray           #: (N, K, N_STATE) the states there
+
+
+class BatchClosest(NamedTuple):
+    """Each flight's closest approach to its point (row i: flight i)."""
+
+    accepted: np.ndarray    #: (N,) int accepted steps of each flight (from a first pass)
+    points: np.ndarray      #: (N or 1, 3) the point [m]
+    samples: int            #: evenly spaced times of the coarse scan
+    steps: int              #: golden-section steps refining the best sample
+    t: np.ndarray           #: (N,) time of the closest approach [s]
+    d: np.ndarray           #: (N,) its distance [m]
+
+
+def batch_output(n_flights: int, n_events: int) -> BatchOutput:
+    """Fresh output arrays of a batch of ``n_flights`` with ``n_events`` event rows."""
+    return BatchOutput(np.empty(n_flights, dtype=np.int64), np.empty((n_flights, 1 + N_STATE)),
+                       np.empty((n_flights, n_events)),
+                       np.empty((n_flights, n_events, N_STATE)),
+                       np.empty((n_flights, n_events), dtype=np.int64),
+                       np.empty(n_flights, dtype=np.int64),
+                       np.empty((n_flights, N_STATS), dtype=np.int64))
+
+
 # --- sizes and offsets (plain Python, compiled with the same source below) -----------------------
 def _static_size(method_len, n_events, table_width):
     return N_PARAMS + N_CONTROLS + method_len + n_events * EV_WIDTH \
