@@ -11,26 +11,35 @@ times); its rows are placed by chunk index, so no row is lost or doubled.
 
 Chunks are sized for the workers: about :data:`CHUNKS_PER_THREAD` chunks per worker
 thread (so a slow or lost worker holds up little), at least :data:`MIN_CHUNK` rows
-(so the per-task overhead stays small) and at most :data:`MAX_CHUNK` rows (so a
-chunk's table stays a few MB).
+(so the per-task overhead stays small) and at most :data:`MAX_CHUNK` rows (about
+0.2 s of flights and 6 MB of table: the last chunks, when some workers already wait,
+stay short, and a chunk's table is sent while the next one flies).
+
+Each task flies its chunk with the batch kernel on as many numba threads as its
+host's cores allow for all the worker threads there (:func:`task_threads`): a
+worker with two threads on a two-core machine runs each chunk on one numba thread,
+not two (four threads fighting for two cores).  The client copies each chunk's table
+into the whole table as it arrives, so nothing is left to join when the last one
+lands.
 """
 
 from __future__ import annotations
 
 import math
+import os
 from typing import Any, Callable
 
 import numpy as np
 
 from ..errors import BallisticaError, InputError
-from .plan import SweepPlan, concatenate
+from .plan import SweepPlan, TableFiller
 
-__all__ = ["run_on_dask", "chunk_size", "CHUNKS_PER_THREAD", "MIN_CHUNK", "MAX_CHUNK",
-           "CONNECT_TIMEOUT_S"]
+__all__ = ["run_on_dask", "chunk_size", "task_threads", "CHUNKS_PER_THREAD", "MIN_CHUNK",
+           "MAX_CHUNK", "CONNECT_TIMEOUT_S"]
 
 CHUNKS_PER_THREAD = 4
 MIN_CHUNK = 256
-MAX_CHUNK = 50_000
+MAX_CHUNK = 20_000
 CONNECT_TIMEOUT_S = 10
 
 
@@ -40,13 +49,59 @@ def chunk_size(n_rows: int, threads: int) -> int:
     return int(min(MAX_CHUNK, max(MIN_CHUNK, want)))
 
 
-def _run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, Any]:
-    """The rows' table, or a user error as data (re-raised where the sweep was started:
-    a bad row is not a worker failure to retry)."""
+def task_threads(cores: int, host_threads: int, most: int) -> int:
+    """Numba threads for one task: the host's ``cores`` shared by the ``host_threads``
+    worker threads of all workers there (each may run a task at once), at least 1 and
+    at most ``most`` (numba's configured NUMBA_NUM_THREADS)."""
+    return max(1, min(most, cores // max(1, host_threads)))
+
+
+def _usable_cores() -> int:
     try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+def _hosts_threads(client: Any) -> dict[str, int]:
+    """Worker threads per host of the cluster (its workers' addresses' hosts)."""
+    from distributed.comm import get_address_host
+
+    out: dict[str, int] = {}
+    for address, n in client.nthreads().items():
+        host = get_address_host(address)
+        out[host] = out.get(host, 0) + int(n)
+    return out
+
+
+def _run_chunk(plan: SweepPlan, start: int, stop: int,
+               hosts_threads: dict[str, int] | None = None) -> dict[str, Any]:
+    """The rows' table, or a user error as data (re-raised where the sweep was started:
+    a bad row is not a worker failure to retry).  On a worker the batch kernel runs on
+    :func:`task_threads` numba threads (this thread's setting, restored after)."""
+    import numba
+
+    threads = None
+    if hosts_threads:
+        from distributed import get_worker
+        from distributed.comm import get_address_host
+
+        try:
+            host = get_address_host(get_worker().address)
+        except ValueError:  # not on a worker
+            host = None
+        if host in hosts_threads:
+            threads = task_threads(_usable_cores(), hosts_threads[host],
+                                   numba.config.NUMBA_NUM_THREADS)
+    before = numba.get_num_threads()
+    try:
+        if threads is not None:
+            numba.set_num_threads(threads)
         return plan.run_rows(start, stop)
     except InputError as exc:
         return {_ERROR: (exc.field, exc.value, exc.allowed, exc.hint)}
+    finally:
+        numba.set_num_threads(before)
 
 
 _ERROR = "__ballistica_error__"
@@ -82,11 +137,12 @@ def run_on_dask(plan: SweepPlan, *, client: Any = None, scheduler: str | None = 
         chunks = plan.chunks(size)
         [remote_plan] = client.scatter([plan], broadcast=True, hash=False)
         token = plan.token
-        futures = [client.submit(_run_chunk, remote_plan, a, b, pure=False,
+        hosts = _hosts_threads(client)
+        futures = [client.submit(_run_chunk, remote_plan, a, b, hosts, pure=False,
                                  key=f"ballistica-sweep-{token}-{i}-{a}-{b}")
                    for i, (a, b) in enumerate(chunks)]
         index = {f.key: i for i, f in enumerate(futures)}
-        parts: list[dict[str, np.ndarray] | None] = [None] * len(chunks)
+        table = TableFiller(plan.n_rows)
         done = 0
         for future in as_completed(futures):
             i = index[future.key]
@@ -99,13 +155,14 @@ def run_on_dask(plan: SweepPlan, *, client: Any = None, scheduler: str | None = 
                     f"{type(exc).__name__}: {exc}") from exc
             if _ERROR in part:
                 raise InputError(*part[_ERROR])
-            parts[i] = part
             a, b = chunks[i]
+            table.put(a, part)
+            del part
             done += b - a
             if progress is not None:
                 progress(done, plan.n_rows)
             future.release()
-        return concatenate([p for p in parts if p is not None], plan)
+        return table.result(plan)
     finally:
         if own:
             client.close()

@@ -299,11 +299,38 @@ def run_local(p: SweepPlan, chunk_rows: int | None = None,
             progress(done[0], p.n_rows)
 
     size = chunk_rows or min(MAX_LOCAL_CHUNK, max(LOCAL_CHUNK, p.n_rows // 50))
-    parts = [p.run_rows(a, b, tick) for a, b in p.chunks(size)]
-    return concatenate(parts, p)
+    table = TableFiller(p.n_rows)
+    for a, b in p.chunks(size):
+        table.put(a, p.run_rows(a, b, tick))
+    return table.result(p)
 
 
-def concatenate(parts: list[dict[str, np.ndarray]], p: SweepPlan) -> dict[str, np.ndarray]:
-    if not parts:
-        return {name: np.zeros(0) for name in p.columns}
-    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
+class TableFiller:
+    """The table of ``n_rows`` rows filled chunk by chunk, in any order (each chunk's
+    columns copied to its rows as it arrives): the chunks joined in row order, without
+    holding every chunk until the last one (half the memory of joining them at the
+    end, and nothing left to do when the last chunk lands)."""
+
+    def __init__(self, n_rows: int):
+        self.n_rows = n_rows
+        self._columns: dict[str, np.ndarray] = {}
+        self._filled = 0
+
+    def put(self, start: int, part: dict[str, np.ndarray]) -> None:
+        """Rows start .. start + len(part) - 1."""
+        for name, values in part.items():
+            column = self._columns.get(name)
+            if column is None:
+                column = self._columns[name] = np.empty(self.n_rows, dtype=values.dtype)
+            elif column.dtype != values.dtype:  # as np.concatenate would: the common type
+                column = self._columns[name] = column.astype(
+                    np.result_type(column.dtype, values.dtype))
+            column[start: start + values.shape[0]] = values
+        self._filled += next(iter(part.values())).shape[0] if part else 0
+
+    def result(self, p: SweepPlan) -> dict[str, np.ndarray]:
+        if not self._columns:
+            return {name: np.zeros(0) for name in p.columns}
+        if self._filled != self.n_rows:
+            raise RuntimeError(f"{self._filled} of {self.n_rows} rows filled")
+        return self._columns
