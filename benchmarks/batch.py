@@ -16,7 +16,9 @@
   against single ``solve.angles_through(branch="flat")`` calls (timed on a sample);
   the flat and lofted angles: ``solve.both_angles`` against ``branch="both"`` calls.
 * 4d. Dask: a 10^6-flight Monte Carlo sweep of the tennis-serve-in scenario locally
-  and on a LocalCluster of 2 worker processes (1 thread each, NUMBA_NUM_THREADS=1).
+  and on a LocalCluster of 2 worker processes (1 thread each, NUMBA_NUM_THREADS=1),
+  every worker warmed first, local and Dask runs alternating; wall and CPU time (the
+  client's and the workers').
 """
 
 from __future__ import annotations
@@ -298,37 +300,70 @@ def part_c() -> dict[str, Any]:
 
 
 # --- 4d ----------------------------------------------------------------------------------------
+DASK_ROUNDS = 2  # local and Dask alternate, so a burst of load from other jobs hits both
+
+
+def _warm_worker() -> None:
+    """A small sweep on a worker: imports Ballistica and loads the batch kernel's numba
+    cache there (each worker process pays this once; not part of a sweep's cost)."""
+    sweep.run("tennis-serve-in", sweep.SweepSpec.parse(spread=["v=normal:1m/s"], samples=20,
+                                                       seed=1))
+
+
 def part_d() -> dict[str, Any]:
     spec = sweep.SweepSpec.parse(spread=["v=normal:0.5m/s", "theta=normal:0.3deg",
                                          "psi=normal:1deg"], samples=N_FLIGHTS, seed=2026)
-    sweep.run("tennis-serve-in", sweep.SweepSpec.parse(spread=["v=normal:1m/s"], samples=10,
-                                                       seed=1))
-    t0 = time.perf_counter()
-    local = sweep.run("tennis-serve-in", spec)
-    t_local = time.perf_counter() - t0
-    rows = [{"row": f"local sweep ({_threads()} threads)", "n": N_FLIGHTS, "median_s": t_local,
-             "min_s": t_local, "measured": True, "note": "1 run"}]
+    _warm_worker()
+    local_t, local_cpu = [], []
+    local = None
+
+    def run_local():
+        nonlocal local
+        t0, c0 = time.perf_counter(), time.process_time()
+        local = sweep.run("tennis-serve-in", spec)
+        local_t.append(time.perf_counter() - t0)
+        local_cpu.append(time.process_time() - c0)
+
+    rows: list[dict[str, Any]] = []
     note = ""
     try:
         from dask.distributed import Client, LocalCluster
-
+    except ImportError as exc:  # dask is optional
+        for _ in range(DASK_ROUNDS):
+            run_local()
+        note = f"dask not available: {type(exc).__name__}: {exc}"
+    else:
         t0 = time.perf_counter()
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                           dashboard_address=None, host="127.0.0.1",
                           env={"NUMBA_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
             t_start = time.perf_counter() - t0
-            warm = sweep.SweepSpec.parse(spread=["v=normal:1m/s"], samples=20, seed=1)
-            sweep.run("tennis-serve-in", warm, client=client)  # loads the kernels' cache
-            t0 = time.perf_counter()
-            remote = sweep.run("tennis-serve-in", spec, client=client)
-            t_dask = time.perf_counter() - t0
-        same = all(np.array_equal(local.table[c], remote.table[c]) for c in local.table)
+            client.run(_warm_worker)  # every worker, not only the one a small sweep reaches
+            dask_t, client_cpu, worker_cpu, same = [], [], [], True
+            for _ in range(DASK_ROUNDS):
+                run_local()
+                w0 = client.run(time.process_time)
+                t0, c0 = time.perf_counter(), time.process_time()
+                remote = sweep.run("tennis-serve-in", spec, client=client)
+                dask_t.append(time.perf_counter() - t0)
+                client_cpu.append(time.process_time() - c0)
+                w1 = client.run(time.process_time)
+                worker_cpu.append(sum(w1[k] - w0[k] for k in w0))
+                same = same and all(np.array_equal(local.table[c], remote.table[c])
+                                    for c in local.table)
+        med = statistics.median
         rows.append({"row": "Dask LocalCluster, 2 workers x 1 thread", "n": N_FLIGHTS,
-                     "median_s": t_dask, "min_s": t_dask, "measured": True,
-                     "note": f"1 run; cluster start {t_start:.1f} s (not included); "
-                             f"table identical to the local one: {same}"})
-    except Exception as exc:  # noqa: BLE001 - dask is optional
-        note = f"dask not available: {type(exc).__name__}: {exc}"
+                     "median_s": med(dask_t), "min_s": min(dask_t),
+                     "cpu_s": med(client_cpu) + med(worker_cpu), "measured": True,
+                     "note": f"{DASK_ROUNDS} runs alternating with the local ones; CPU: "
+                             f"client {med(client_cpu):.2f} s + workers {med(worker_cpu):.2f} s; "
+                             f"cluster start {t_start:.1f} s and each worker's first load of "
+                             f"the kernels not included; table identical to the local one: "
+                             f"{same}"})
+    rows.insert(0, {"row": f"local sweep ({_threads()} threads)", "n": N_FLIGHTS,
+                    "median_s": statistics.median(local_t), "min_s": min(local_t),
+                    "cpu_s": statistics.median(local_cpu), "measured": True,
+                    "note": f"{len(local_t)} runs"})
     return {"rows": rows, "note": note}
 
 
