@@ -76,10 +76,13 @@ def _cached_setup(key: tuple) -> tuple:
     for the quantities, numbers for the tolerances, an int ``max_steps``: equal keys of
     these types validate and lower alike), else built."""
     body, environment, until, method, rtol, atol, max_steps, t_max, max_step, step, dense = key
-    plain = (type(max_steps) is int and type(rtol) in _NUMBER and type(atol) in _NUMBER
-             and type(method) is str and type(dense) is bool and type(step) is str
-             and (t_max is None or type(t_max) is str)
-             and (max_step is None or type(max_step) is str))
+    plain = (rtol is DEFAULT_RTOL and atol is DEFAULT_ATOL and max_steps is DEFAULT_MAX_STEPS
+             and method is DEFAULT_METHOD and step is _DEFAULT_STEP and dense is False
+             and t_max is None and max_step is None) or (
+        type(max_steps) is int and type(rtol) in _NUMBER and type(atol) in _NUMBER
+        and type(method) is str and type(dense) is bool and type(step) is str
+        and (t_max is None or type(t_max) is str)
+        and (max_step is None or type(max_step) is str))
     typed = (key, type(rtol), type(atol)) if plain else None
     if typed is not None:
         try:
@@ -99,6 +102,7 @@ def _cached_setup(key: tuple) -> tuple:
 
 
 _NUMBER = (float, int)
+_DEFAULT_STEP = "1 ms"  # fly's default ``step`` (the same object)
 
 
 def _setup(body: Body | None, environment: Environment | None, until: Any, method: str,
@@ -132,7 +136,7 @@ def fly(launch: Launch, body: Body | None = None, environment: Environment | Non
         until: Event | Sequence[Event] = (Ground(),), *, method: str = DEFAULT_METHOD,
         rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS, t_max: QuantityLike | None = None,
-        max_step: QuantityLike | None = None, step: QuantityLike = "1 ms",
+        max_step: QuantityLike | None = None, step: QuantityLike = _DEFAULT_STEP,
         raise_on_failure: bool = True, keep_dense: bool = False) -> Trajectory:
     """Fly ``launch`` with ``body`` in ``environment`` until a terminal event.
 

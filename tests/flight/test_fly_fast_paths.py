@@ -76,6 +76,35 @@ def test_extremes_of_the_fused_call_equal_the_separate_pass():
     assert np.isfinite(extremes).all() and extremes[0] < extremes[1]
 
 
+@pytest.mark.parametrize("case", ["serve", "spin", "isa-wind", "vacuum"])
+def test_extremes_are_those_of_the_aerodynamic_columns(case):
+    # rhs.extremes_along (no C_D or C_L lookup) against the min/max of the per-sample
+    # columns of aero_state and spin_state, exactly
+    launch, body, env, until = _objects()
+    if case == "spin":
+        launch = bl.Launch("40 m/s", "5 deg", height="1 m", spin="2500 rpm")
+        body, until = bl.presets.get("tennis-ball"), (bl.Ground(),)
+    elif case == "isa-wind":
+        env = bl.Environment(air=bl.Air.isa("1500 m", vary_with_height=True),
+                             wind=("-3 m/s", "0 m/s", "2 m/s"))
+        launch, until = bl.Launch("30 m/s", "30 deg"), (bl.Ground(),)
+    elif case == "vacuum":
+        env, until = bl.Environment.vacuum(), (bl.Ground(),)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", bl.ModelRangeWarning)
+        traj = bl.fly(launch, body, env, until)
+    y = traj._raw.y
+    ext = traj._handle.extremes(y)
+    aero, spin = traj._handle.aero(y), traj._handle.spin(y)
+    moving = aero[:, 0] > 0.0
+    if not moving.any():
+        assert ext[0] == np.inf
+        return
+    want = [aero[moving, 1].min(), aero[moving, 1].max(), aero[moving, 2].max(),
+            spin[moving, 1].min(), spin[moving, 1].max()]
+    np.testing.assert_array_equal(ext, want)
+
+
 def test_extremes_after_the_buffers_grow():
     # a flight of more than 512 samples fills fly's first buffers: run_packed grows them
     body = bl.Body("57 g", "6.7 cm", drag="rough-sphere")
