@@ -72,7 +72,7 @@ class Body:
         d = _positive(diameter, "length", "body.diameter")
         a = math.pi * d * d / 4.0 if area is None else _positive(area, "area", "body.area")
         model, bc = _drag_model(drag, ballistic_coefficient, form_factor, m, d, a)
-        object.__setattr__(self, "_si", BodySI(m, d, a))
+        object.__setattr__(self, "_si", tuple.__new__(BodySI, (m, d, a)))  # (fast NamedTuple)
         object.__setattr__(self, "_drag", model)
         object.__setattr__(self, "_bc", bc)
         object.__setattr__(self, "_lift", spin_models.lift_from_spec(lift, "body.lift"))

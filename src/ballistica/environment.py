@@ -67,7 +67,7 @@ class Air:
                 if value <= 0.0:
                     raise InputError(f"environment.air.{name}", given,
                                      f"a {name.replace('_', ' ')} > 0")
-        object.__setattr__(self, "_si", AirSI(False, rho, mu, a, 0.0, 0.0))
+        object.__setattr__(self, "_si", tuple.__new__(AirSI, (False, rho, mu, a, 0.0, 0.0)))
         object.__setattr__(self, "_label", "")  # written by describe() (formatting is slow)
 
     @classmethod
@@ -239,7 +239,7 @@ class Environment:
             float(v) for v in to_si_vector(wind, "speed", "environment.wind"))
         if isinstance(wind, list):
             object.__setattr__(self, "wind", tuple(wind))
-        si = EnvironmentSI(g, None if air is None else air.to_si(), w)
+        si = tuple.__new__(EnvironmentSI, (g, None if air is None else air.to_si(), w))
         object.__setattr__(self, "_si", si)
 
     @classmethod

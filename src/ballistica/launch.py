@@ -244,7 +244,9 @@ class Launch:
         else:
             x0, z0 = 0.0, 0.0
             y0 = 0.0 if height is None else to_si(height, "length", "launch.height")
-        object.__setattr__(self, "_si", LaunchSI(v, theta, psi, float(x0), float(y0), float(z0)))
+        # tuple.__new__: the NamedTuple without the Python frame of its generated __new__
+        object.__setattr__(self, "_si", tuple.__new__(LaunchSI, (v, theta, psi, float(x0),
+                                                                 float(y0), float(z0))))
 
     @classmethod
     def from_si(cls, speed: float, angle: float, x0: float = 0.0, y0: float = 0.0,

@@ -112,7 +112,11 @@ class NoLift(LiftModel):
     def describe(self) -> str:
         return "no lift"
 
+    def __hash__(self) -> int:
+        return _NO_LIFT_HASH  # LiftModel's hash((type, key)), computed once
 
+
+_NO_LIFT_HASH = hash((NoLift, ()))
 NO_LIFT = NoLift()  #: a body's default lift model
 
 
