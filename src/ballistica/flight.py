@@ -71,10 +71,11 @@ def _remember(key: tuple, setup: tuple) -> None:
 
 def _cached_setup(key: tuple) -> tuple:
     """The setup of ``key`` (:func:`_setup`, plus the body's validity bounds when the
-    flight's samples must be checked against them): by identity with the latest call,
-    else by equality with an earlier call whose options had plain types (str or None
-    for the quantities, numbers for the tolerances, an int ``max_steps``: equal keys of
-    these types validate and lower alike), else built."""
+    flight's samples must be checked against them) when ``fly`` was not given the very
+    objects of its latest call: by equality with an earlier call whose options had
+    plain types (str or None for the quantities, numbers for the tolerances, an int
+    ``max_steps``, the types part of the key: equal keys of these types validate and
+    lower alike), else built."""
     body, environment, until, method, rtol, atol, max_steps, t_max, max_step, step, dense = key
     plain = (rtol is DEFAULT_RTOL and atol is DEFAULT_ATOL and max_steps is DEFAULT_MAX_STEPS
              and method is DEFAULT_METHOD and step is _DEFAULT_STEP and dense is False
