@@ -226,7 +226,8 @@ class Launch:
     def __post_init__(self) -> None:
         speed, angle, height, position, azimuth = (self.speed, self.angle, self.height,
                                                    self.position, self.azimuth)
-        object.__setattr__(self, "spin", Spin.from_spec(self.spin, "launch.spin"))
+        if self.spin is not None:
+            object.__setattr__(self, "spin", Spin.from_spec(self.spin, "launch.spin"))
         v = to_si(speed, "speed", "launch.speed")
         check_speed(v, "launch.speed", speed)
         theta = check_angle(to_si(angle, "angle", "launch.angle"), "launch.angle", angle)
@@ -243,7 +244,9 @@ class Launch:
         else:
             x0, z0 = 0.0, 0.0
             y0 = 0.0 if height is None else to_si(height, "length", "launch.height")
-        object.__setattr__(self, "_si", LaunchSI(v, theta, psi, float(x0), float(y0), float(z0)))
+        # tuple.__new__: the NamedTuple without the Python frame of its generated __new__
+        object.__setattr__(self, "_si", tuple.__new__(LaunchSI, (v, theta, psi, float(x0),
+                                                                 float(y0), float(z0))))
 
     @classmethod
     def from_si(cls, speed: float, angle: float, x0: float = 0.0, y0: float = 0.0,
