@@ -50,7 +50,6 @@ from .core import aero
 from .core import flight as core_flight
 from .core import inverse as inv
 from .core import layout as lay
-from .core import single as core_single
 from .core import status as core_status
 from .core import stepping
 from .core.events import EV_LINEAR, EV_SPHERE, EV_SPEED, EV_TIME
@@ -332,7 +331,7 @@ class FlightProblem:
         """Integrate from ``launch``; (the raw record, (Re min, Re max, Mach max, S min,
         S max) over its samples that move through the air, Re min inf when none does),
         in one compiled call (the extremes of :meth:`FlightHandle.extremes`)."""
-        return core_single.run_with_extremes(self.static, self.index, initial_state(launch),
+        return core_flight.run_with_extremes(self.static, self.index, initial_state(launch),
                                              self._sizes)
 
 

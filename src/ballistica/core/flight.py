@@ -56,6 +56,7 @@ from .stepping import (DOP853, ERROR_NONE, Tableau, error_norm, initial_step, rk
                        rk_step, step_factor)
 
 __all__ = ["integrate", "integrate_views", "dense_pieces", "aero_along", "run", "run_packed",
+           "integrate_with_extremes", "run_with_extremes", "N_EXTREMES",
            "pack", "problem", "method_view", "RawFlight", "controls", "N_CONTROLS", "N_STATS"]
 
 _EPS = 2.220446049250313e-16
@@ -555,6 +556,43 @@ def run_packed(static: np.ndarray, index: np.ndarray, start: np.ndarray,
             index[I_CAPACITY] = 8 * z.capacity
         z = sizes_of(index)
 
+
+
+# --- one flight with the validity-range extremes of its samples ------------------------------
+# fly() checks every flight's samples against the stated validity ranges of the body's drag
+# and lift models; taking those extremes inside the flight's own compiled call crosses the
+# Python/numba seam once per flight instead of twice, with no Python views of the output.
+#: (Re min, Re max, Mach max, S min, S max): see :func:`.rhs.extremes_along`
+N_EXTREMES = 5
+
+
+@kernel
+def integrate_with_extremes(static, index, start, out, iout, extremes):
+    """:func:`.flight.integrate` of (static, index, start) into (out, iout), then the
+    extremes of :func:`.rhs.extremes_along` over the samples written, into
+    ``extremes`` (N_EXTREMES,); return the status code.  The extremes are meaningful
+    unless the status is BUFFER_FULL."""
+    code = integrate(static, index, start, out, iout)
+    output = lay.output_view(out, iout, index[I_CAPACITY], index[I_EVENT_CAPACITY],
+                             index[I_KEEP_DENSE] != 0)
+    n = output.stats[S_SAMPLES]
+    _rhs_extremes_along(output.y[:n], lay.problem_view(static, index, start), extremes)
+    return code
+
+
+def run_with_extremes(static: np.ndarray, index: np.ndarray, start: np.ndarray,
+                      sizes: Sizes) -> tuple[RawFlight, np.ndarray]:
+    """(the raw record of the flight, its extremes (N_EXTREMES,)); ``sizes`` is
+    :func:`.flight.sizes_of` of ``index``."""
+    out = np.empty(sizes.out_size)
+    iout = np.empty(sizes.iout_size, dtype=np.int64)
+    extremes = np.empty(N_EXTREMES)
+    code = integrate_with_extremes(static, index, start, out, iout, extremes)
+    if code != st.BUFFER_FULL:
+        return RawFlight(code, out, iout, sizes), extremes
+    raw = run_packed(static, index, start, sizes)  # grows the buffers and flies again
+    extremes_along(static, index, raw.y, extremes)
+    return raw, extremes
 
 def pack(p: np.ndarray, events: np.ndarray, method: Tableau, ctl: np.ndarray | None = None, *,
          table: np.ndarray | None = None, tables: np.ndarray | None = None,
