@@ -95,9 +95,15 @@ class AimSolution:
     ``angle`` is the launch elevation, ``flight_time`` the time to reach the target,
     ``impact_speed`` and ``impact_angle`` (below the horizontal, positive when
     descending) describe the velocity there, ``miss`` is the distance by which the
-    computed path misses the target (round-off in a vacuum; the solver's residual
-    with drag): quantities, built on access from the SI floats the solvers store
-    (constructor arguments in rad, s, m/s, rad, m); :meth:`as_si_dict` for JSON.
+    path misses the target: the closed form's round-off here; from a solver, the
+    miss of the answer re-flown at tighter tolerances, the true miss to within 10 %
+    or 1e-9 m, with ``miss_error`` its error estimate (see
+    :func:`ballistica.search._verify`).  ``meets_tolerance`` is False for an answer
+    whose verified miss (plus its error estimate) is larger than the solve's
+    ``tolerance``: the branch exists and this is as close as the integrator (or the
+    floating-point angle, near vertical) gets, but not as close as asked.
+    Quantities, built on access from the SI floats the solvers store (constructor
+    arguments in rad, s, m/s, rad, m, m); :meth:`as_si_dict` for JSON.
     """
 
     _angle: float
@@ -105,6 +111,8 @@ class AimSolution:
     _impact_speed: float
     _impact_angle: float
     _miss: float
+    _miss_error: float = 0.0
+    meets_tolerance: bool = True
 
     @property
     def angle(self) -> pint.Quantity:
@@ -126,10 +134,15 @@ class AimSolution:
     def miss(self) -> pint.Quantity:
         return Q_(self._miss, "m")
 
+    @property
+    def miss_error(self) -> pint.Quantity:
+        return Q_(self._miss_error, "m")
+
     def __repr__(self) -> str:
         return (f"AimSolution(angle={math.degrees(self._angle)!r} deg, flight_time="
                 f"{self._flight_time!r} s, impact_speed={self._impact_speed!r} m/s, "
-                f"impact_angle={math.degrees(self._impact_angle)!r} deg, miss={self._miss!r} m)")
+                f"impact_angle={math.degrees(self._impact_angle)!r} deg, miss={self._miss!r} m, "
+                f"miss_error={self._miss_error!r} m, meets_tolerance={self.meets_tolerance!r})")
 
     def _repr_html_(self) -> str:
         return result_html(self)
@@ -139,6 +152,7 @@ class AimSolution:
             "angle_deg": math.degrees(self._angle), "angle_rad": self._angle,
             "flight_time_s": self._flight_time, "impact_speed_mps": self._impact_speed,
             "impact_angle_deg": math.degrees(self._impact_angle), "miss_m": self._miss,
+            "miss_error_m": self._miss_error, "meets_tolerance": self.meets_tolerance,
         }
 
 

@@ -15,6 +15,7 @@ __all__ = [
     "BallisticaError",
     "InputError",
     "NoSolutionError",
+    "SearchBudgetError",
     "IntegrationLimitError",
     "DataError",
     "ScenarioError",
@@ -59,6 +60,14 @@ class NoSolutionError(BallisticaError):
     def __init__(self, message: str, best: dict[str, float] | None = None):
         self.best = dict(best or {})
         super().__init__(message)
+
+
+class SearchBudgetError(NoSolutionError):
+    """A solve ran out of its work budget before it found an answer: ``max_evaluations``
+    trial flights in one search, or ``max_total_steps`` attempted integration steps in
+    all the flights of one solve call together (the bound that keeps every solve within
+    its documented time, see docs/errors.md).  ``best`` holds the work spent
+    (``flights``, ``steps``) and the budget (``budget``)."""
 
 
 class IntegrationLimitError(BallisticaError):

@@ -22,7 +22,7 @@ import numpy as np
 from .errors import InputError
 
 __all__ = [
-    "MAX_MAGNITUDE", "MAX_STEPS", "SOLVE_MAX_STEPS", "MAX_EVALUATIONS", "MIN_GRAVITY", "MAX_GRAVITY",
+    "MAX_MAGNITUDE", "MAX_STEPS", "SOLVE_MAX_STEPS", "SOLVE_MAX_TOTAL_STEPS", "MAX_TOTAL_STEPS", "MAX_EVALUATIONS", "MIN_GRAVITY", "MAX_GRAVITY",
     "MAX_TABLE_ROWS", "integer", "positive_float", "finite_float", "float_array",
     "unit_normal", "components", "check_gravity", "MIN_SOLVE_SPEED", "check_solve_speed", "MAX_SCENARIO_BYTES", "MAX_TABLE_BYTES",
     "MAX_PARAMETERS", "MAX_LINE", "MAX_NESTING", "MAX_LIST_ITEMS", "FileRefused", "check_file", "read_file",
@@ -37,6 +37,14 @@ MAX_STEPS = 10_000_000
 #: solve's trial flights are short, and a trial flight that never stops (a floor far below,
 #: approached at terminal speed) fails after 10,000 steps, 0.1 to 0.5 s, not 1 to 5 s.
 SOLVE_MAX_STEPS = 10_000
+#: Default ``max_total_steps`` of one solve call: attempted steps (accepted + rejected) of
+#: all its trial flights together.  The costliest step measured here is about 14 us (a
+#: fall at terminal speed through a Reynolds-number table; a typical step costs 0.3 us;
+#: see docs/errors.md, "Bounded work"), so a solve ends within about 1.5 s.  The largest
+#: solve of the test suite attempts 9,500 steps; the median 430.
+SOLVE_MAX_TOTAL_STEPS = 100_000
+#: Largest accepted ``max_total_steps``.
+MAX_TOTAL_STEPS = 100_000_000
 #: Largest accepted ``max_evaluations`` (trial flights) of one solve.
 MAX_EVALUATIONS = 100_000
 #: Gravity outside [MIN_GRAVITY, MAX_GRAVITY] m/s^2 is refused: below it a flight of any

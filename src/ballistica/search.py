@@ -40,19 +40,20 @@ from .core._jit import jit
 from .core.batch import chunk_bounds
 from .drag import TableDomainWarning
 from .environment import Environment, environment_from
-from .errors import InputError, IntegrationLimitError, NoSolutionError
+from .errors import InputError, IntegrationLimitError, NoSolutionError, SearchBudgetError
 from . import limits
-from .flight import DEFAULT_ATOL, DEFAULT_METHOD, DEFAULT_RTOL, check_solver_options
+from .flight import DEFAULT_ATOL, DEFAULT_METHOD, DEFAULT_RTOL, MIN_RTOL, check_solver_options
 from .launch import Spin, check_speed
 from .trajectory import Status
 from .units import QuantityLike, to_si
 
 __all__ = ["AimProblem", "Workspace", "DEFAULT_TOLERANCE", "DEFAULT_MAX_EVALUATIONS",
-           "ANGLE_LIMIT", "flat_angles_many", "both_angles_many"]
+           "DEFAULT_MAX_TOTAL_STEPS", "ANGLE_LIMIT", "flat_angles_many", "both_angles_many"]
 
 DEFAULT_TOLERANCE = "1e-6 m"
 DEFAULT_MAX_STEPS = limits.SOLVE_MAX_STEPS  # per trial flight; see ballistica.limits
 DEFAULT_MAX_EVALUATIONS = 400
+DEFAULT_MAX_TOTAL_STEPS = limits.SOLVE_MAX_TOTAL_STEPS  # all trial flights of one solve call
 ANGLE_LIMIT = inv.ANGLE_LIMIT
 _SCAN_POINTS = 25
 _MAX_SPEED_ITERATIONS = 100  # Brent needs ~10-20 on the speed
@@ -68,6 +69,15 @@ _MISS = lay.A_RESULT + lay.R_MISS
 _XTOL = lay.A_SETTINGS + lay.X_XTOL
 _FTOL = lay.A_SETTINGS + lay.X_FTOL
 _MAX_EVALS = lay.A_SETTINGS + lay.X_MAX_EVALS
+_MAX_TOTAL_STEPS = lay.A_SETTINGS + lay.X_MAX_TOTAL_STEPS
+_STEPS = lay.A_COUNTERS + lay.C_STEPS
+
+# --- verification of an answer's miss ---------------------------------------------------------
+VERIFY_FACTOR = 0.01   #: each verification flight flies at rtol and atol this much tighter
+VERIFY_LEVELS = 6      #: at most this many verification flights per answer (MIN_RTOL ends it
+#: first: from the default rtol 1e-10 two re-flights, at 1e-12 and 1e-14)
+MISS_REL_ACCURACY = 0.1   #: the reported miss is the true miss to 10 % ...
+MISS_ABS_ACCURACY = 1e-9  #: ... or to 1e-9 m, whichever is larger
 
 
 # --- compiled strategies (each takes the workspace's four arrays) -----------------------------
@@ -100,6 +110,76 @@ def _bracketed_root(a, fa, b, fb, vary, fixed, static, index, scratch, iout):
         if code != cs.EVENT:
             return inv.INV_FLIGHT_FAILED, x
     return inv.INV_OK, x
+
+
+@jit
+def _verify(x, vary, fixed, static, index, scratch, iout):
+    """Re-fly the answer ``x`` (the result slots hold its search flight) at tighter
+    tolerances and estimate the error of the miss reported; returns (error estimate
+    [m], flights flown).  The result slots then describe the tightest good flight.
+
+    Each verification flight flies at rtol and atol VERIFY_FACTOR (1/100) times those
+    of the search (not below MIN_RTOL), from a fresh first step.  With d the change of
+    the miss from the previous flight, the error of the new flight is estimated as
+
+    * after the first re-flight, d: the global error of DOP853 and DOPRI5 falls with
+      the tolerance (proportionally for a smooth right-hand side, where it falls a
+      hundredfold); assuming only that a hundredfold tighter tolerance at least halves
+      it (rho <= 1/2), the new flight's error is at most d rho / (1 - rho) <= d.  (A
+      tenfold fall, rho <= 0.1, would allow d / 9, but round-off of the dense output
+      near vertical makes single flights jump by ~1e-9 m at any rtol, which that
+      estimate would accept);
+    * after a further re-flight, d rho / (1 - rho) with rho = d / d_previous the
+      observed contraction when rho < 1/2 (a geometric series), else 10 d (not
+      converging: pessimistic, and the answer is flagged unless that is still small).
+
+    It stops as soon as the estimate is within half of max(MISS_REL_ACCURACY |miss|,
+    MISS_ABS_ACCURACY), after VERIFY_LEVELS flights, at MIN_RTOL, or when the search's
+    budgets are spent (then the estimate stays infinite if no re-flight was flown).
+    With accurate flights this costs one flight of ~1.8 times the steps (DOP853: the
+    steps grow as rtol^(-1/8)).  A re-flight that fails (a limit) leaves the search
+    flight's result and an infinite estimate."""
+    ctl = lay.controls_view(static, index).ctl
+    rtol0, atol0, first0 = ctl[lay.C_RTOL], ctl[lay.C_ATOL], ctl[lay.C_FIRST_STEP]
+    saved = np.empty(lay.N_RESULT)
+    m_prev = scratch[_MISS]
+    d_prev = math.nan
+    err = math.inf
+    rtol, atol = rtol0, atol0
+    flown = 0
+    for level in range(VERIFY_LEVELS):
+        if rtol <= MIN_RTOL or scratch[_EVALS] >= scratch[_MAX_EVALS] \
+                or scratch[_STEPS] >= scratch[_MAX_TOTAL_STEPS]:
+            break
+        f = max(VERIFY_FACTOR, MIN_RTOL / rtol)
+        rtol *= f
+        atol *= f
+        ctl[lay.C_RTOL] = rtol
+        ctl[lay.C_ATOL] = atol
+        ctl[lay.C_FIRST_STEP] = 0.0
+        for i in range(lay.N_RESULT):
+            saved[i] = scratch[lay.A_RESULT + i]
+        code = inv.miss_at(x, vary, fixed, static, index, scratch, iout)
+        if code != cs.EVENT:
+            for i in range(lay.N_RESULT):
+                scratch[lay.A_RESULT + i] = saved[i]
+            err = math.inf
+            break
+        flown += 1
+        m = scratch[_MISS]
+        d = abs(m - m_prev)
+        if level == 0:
+            err = d
+        else:
+            rho = d / d_prev if d_prev > 0.0 else (0.0 if d == 0.0 else math.inf)
+            err = d * rho / (1.0 - rho) if rho < 0.5 else 10.0 * d
+        m_prev, d_prev = m, d
+        if err <= 0.5 * max(MISS_REL_ACCURACY * abs(m), MISS_ABS_ACCURACY):
+            break
+    ctl[lay.C_RTOL] = rtol0
+    ctl[lay.C_ATOL] = atol0
+    ctl[lay.C_FIRST_STEP] = first0
+    return err, flown
 
 
 @jit
@@ -231,12 +311,28 @@ class Workspace:
                                        int(index[lay.I_EVENT_CAPACITY]), False).t
         self.crossings = 0
 
-    def reset(self, ftol: float, max_evaluations: int) -> None:
-        """Start a new search: the whole budget, the first step estimated afresh."""
+    def reset(self, ftol: float, max_evaluations: int, max_total_steps: float) -> None:
+        """Start a new search: ``max_evaluations`` flights and ``max_total_steps``
+        attempted steps (what the solve has left), the first step estimated afresh."""
         self.counters[:] = 0.0
         self._ctl[lay.C_FIRST_STEP] = 0.0
         self.settings[lay.X_FTOL] = ftol
         self.settings[lay.X_MAX_EVALS] = max_evaluations
+        self.settings[lay.X_MAX_TOTAL_STEPS] = max_total_steps
+
+    @property
+    def steps(self) -> int:
+        """Attempted steps of the flights since the last reset."""
+        return int(self.counters[lay.C_STEPS])
+
+    def out_of_budget(self) -> bool:
+        return self.counters[lay.C_STEPS] >= self.settings[lay.X_MAX_TOTAL_STEPS] \
+            or self.counters[lay.C_EVALS] >= self.settings[lay.X_MAX_EVALS]
+
+    def verify(self, x: float, vary: int, fixed: float) -> float:
+        """:func:`_verify`: the error estimate of the miss in the result slots."""
+        self.crossings += 1
+        return _verify(x, vary, fixed, *self.arrays)[0]
 
     @property
     def evaluations(self) -> int:
@@ -301,6 +397,22 @@ def _length(value: QuantityLike, field: str) -> float:
     return to_si(value, "length", field)
 
 
+def _solve_call(method: Any) -> Any:
+    """A public search of AimProblem: one solve call, whose flights together attempt at
+    most ``max_total_steps`` steps (searches it makes itself share that budget)."""
+    import functools
+
+    @functools.wraps(method)
+    def call(self: "AimProblem", *args: Any, **kwargs: Any) -> Any:
+        self._begin()
+        try:
+            return method(self, *args, **kwargs)
+        finally:
+            self._end()
+
+    return call
+
+
 class AimProblem:
     """A launcher, a body and a target, lowered to SI once; ask it for angles.
     It keeps scratch arrays for its searches: use an instance from one thread at a time.
@@ -320,7 +432,8 @@ class AimProblem:
                  tolerance: QuantityLike = DEFAULT_TOLERANCE, method: str = DEFAULT_METHOD,
                  rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
                  max_steps: int = DEFAULT_MAX_STEPS,
-                 max_evaluations: int = DEFAULT_MAX_EVALUATIONS, spin: Any = None):
+                 max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
+                 max_total_steps: int = DEFAULT_MAX_TOTAL_STEPS, spin: Any = None):
         environment = environment_from(environment, gravity)
         x, y = analytic.target_si(target)
         h = _length(height, "height")
@@ -330,6 +443,10 @@ class AimProblem:
             raise InputError("tolerance", tolerance, "a miss distance > 0 m, e.g. '1e-6 m'")
         rtol, atol = check_solver_options(method, rtol, atol, max_steps)
         limits.integer(max_evaluations, "max_evaluations", 10, limits.MAX_EVALUATIONS)
+        limits.integer(max_total_steps, "max_total_steps", 1, limits.MAX_TOTAL_STEPS)
+        self.max_total_steps = int(max_total_steps)
+        self._spent = 0        # attempted steps of the finished searches of this solve call
+        self._depth = 0        # nesting of public solve calls (the budget is per outer call)
         self.x, self.y, self.height, self.tolerance = x, y, h, tol
         self.azimuth = to_si(azimuth, "angle", "azimuth")
         self.spin = Spin.from_spec(spin, "spin")
@@ -370,9 +487,33 @@ class AimProblem:
                 store[key] = k
             if len(self._mine) < _WORKSPACE_CACHE_SIZE:
                 self._mine[(floor, distance)] = k
-        k.reset(self._ftol, self.max_evaluations)  # each search: the whole budget
+        if self._last is not None:  # the previous search's steps count against this call
+            self._spent += self._last.steps
+            self._last.counters[lay.C_STEPS] = 0.0
+        # each search: max_evaluations flights; the call's steps: what is left of the budget
+        k.reset(self._ftol, self.max_evaluations, float(self.max_total_steps - self._spent))
         self._last = k
         return k
+
+    def _begin(self) -> bool:
+        """Start of a public solve call: the step budget starts afresh (not in a call
+        nested in another one).  Returns whether this is the outer call."""
+        outer = self._depth == 0
+        if outer:
+            self._spent = 0
+            if self._last is not None:
+                self._last.counters[lay.C_STEPS] = 0.0
+        self._depth += 1
+        return outer
+
+    def _end(self) -> None:
+        self._depth -= 1
+
+    @property
+    def steps(self) -> int:
+        """Attempted integration steps of all flights of the last solve call (the work
+        that ``max_total_steps`` bounds)."""
+        return self._spent + (0 if self._last is None else self._last.steps)
 
     @property
     def flights(self) -> int:
@@ -383,6 +524,14 @@ class AimProblem:
         return min(self.y, self.height) - max(self.x, 10.0)
 
     def _check(self, code: int, k: Workspace, what: str) -> None:
+        if code in (inv.INV_FLIGHT_FAILED, inv.INV_MAX_EVALS) and \
+                k.counters[lay.C_STEPS] >= k.settings[lay.X_MAX_TOTAL_STEPS]:
+            raise SearchBudgetError(
+                f"{what}: no answer within max_total_steps={self.max_total_steps} attempted "
+                f"integration steps (all {self._flights_of(k)} trial flights of this solve "
+                "together; the bound that keeps a solve within about 2 s); raise "
+                "max_total_steps, loosen rtol or the tolerance, or ask a nearer question",
+                best={"steps": float(self.steps), "budget": float(self.max_total_steps)})
         if code == inv.INV_FLIGHT_FAILED:
             status = Status(int(k.counters[lay.C_FLIGHT_STATUS]))
             t_end = k.latest_time()
@@ -390,9 +539,14 @@ class AimProblem:
                                         + status.message(t_end, self._max_steps, math.inf),
                                         status)
         if code == inv.INV_MAX_EVALS:
-            raise NoSolutionError(f"{what}: no answer within max_evaluations="
-                                  f"{self.max_evaluations} flights; raise max_evaluations or "
-                                  "loosen the tolerance")
+            raise SearchBudgetError(f"{what}: no answer within max_evaluations="
+                                    f"{self.max_evaluations} flights; raise max_evaluations or "
+                                    "loosen the tolerance",
+                                    best={"flights": float(k.evaluations),
+                                          "budget": float(self.max_evaluations)})
+
+    def _flights_of(self, k: Workspace) -> int:
+        return k.evaluations
 
     def _finish(self, k: Workspace) -> None:
         drag = self.force.drag
@@ -402,20 +556,28 @@ class AimProblem:
                 f"Cd table '{drag.name}' covers {lo:.4g} to {hi:.4g}; some trial flights "
                 "left it and used its end value (extrapolation='clamp')"), stacklevel=4)
 
-    def _solution(self, k: Workspace, angle: float) -> AimSolution:
+    def _solution(self, k: Workspace, angle: float, vary: int = inv.VARY_ANGLE,
+                  x: float | None = None, fixed: float | None = None) -> AimSolution:
+        """The answer whose search flight the result slots hold, its miss verified
+        (:func:`_verify`: re-flown at tighter tolerances, the miss reported is the
+        tightest flight's, with its error estimate).  ``meets_tolerance`` is False when
+        the verified miss plus its error estimate exceeds ``tolerance`` (the answer is
+        returned all the same: the closest the integrator or the floating-point angle
+        gets, e.g. near vertical where dm/dtheta ~ x / cos^2(theta) is huge)."""
+        if vary == inv.VARY_ANGLE:
+            x, fixed = angle, self._speed(None) if fixed is None else fixed
+        err = k.verify(float(x), vary, float(fixed))
+        return self._answer(k, angle, err)
+
+    def _answer(self, k: Workspace, angle: float, err: float) -> AimSolution:
         r = k.result
         v = lay.R_STATE + lay.S_VELOCITY
         vx, vy, vz = r[v], r[v + 1], r[v + 2]
         vh = math.hypot(vx, vz)
         miss = abs(float(r[lay.R_MISS]))
-        if miss > self.tolerance:
-            raise NoSolutionError(
-                f"the miss could not be brought below tolerance={self.tolerance:g} m (reached "
-                f"{miss:.3g} m at {math.degrees(angle):.9g} deg): the integrator's own error is "
-                "larger; tighten rtol/atol or loosen the tolerance",
-                best={"angle_rad": angle, "angle_deg": math.degrees(angle), "miss_m": miss})
         return AimSolution(float(angle), float(r[lay.R_T]), math.sqrt(vh * vh + vy * vy),
-                           math.atan2(-vy, vh), miss)
+                           math.atan2(-vy, vh), miss, float(err),
+                           bool(miss + err <= self.tolerance))
 
     def _miss(self, k: Workspace, x: float, fixed: float, vary: int = inv.VARY_ANGLE) -> float:
         """One flight: the miss with the angle (or, with VARY_SPEED, the speed) at x."""
@@ -451,6 +613,7 @@ class AimProblem:
         return _launch_speed(speed)
 
     # --- the searches ----------------------------------------------------------------
+    @_solve_call
     def best_reach(self, speed: QuantityLike | float | None = None, *, refine: bool = True,
                    around: float | None = None) -> tuple[float, float, np.ndarray]:
         """(angle [rad], highest height reachable at the target distance [m], scan) at
@@ -508,6 +671,11 @@ class AimProblem:
         over the steps) is divided by 12 d f''.  With drag the integrator's own error,
         smooth only between changes of its step sequence, limits it further.  Returns
         (angle, f there); keeps the input when D shows no sign change near it."""
+        if abs(theta0) + 4.0 ** 8 * 1e-7 + 2.0 * delta >= inv.ANGLE_LIMIT:
+            # at the end of the angle range (a target next to the launcher, best reached
+            # straight up): the difference quotients would fly past vertical
+            return theta0, self._miss(k, theta0, v)
+
         def diff(t: float) -> float:
             return (8.0 * (self._miss(k, t + delta, v) - self._miss(k, t - delta, v))
                     - (self._miss(k, t + 2.0 * delta, v) - self._miss(k, t - 2.0 * delta, v)))
@@ -531,8 +699,12 @@ class AimProblem:
                 break
             roots.root_update(state, diff(t))
         theta = float(state[roots.R_B])
-        return theta, self._miss(k, theta, v)
+        f = self._miss(k, theta, v)
+        if not f >= f0:  # no better than the start (a noisy or one-sided maximum): keep it
+            return theta0, self._miss(k, theta0, v)
+        return theta, f
 
+    @_solve_call
     def angles(self, speed: QuantityLike | float | None = None, branch: str = "both"
                ) -> tuple[AimSolution, ...]:
         """The launch angles whose flight passes through the target, sorted."""
@@ -543,11 +715,11 @@ class AimProblem:
         found: list[AimSolution] = []
         flat = self._flat_from_vacuum_guess(k, v) if branch != "lofted" else None
         if flat is not None:
-            found.append(self._solution(k, flat))
+            found.append(self._solution(k, flat, fixed=v))
             if branch == "both":
                 lofted = self._lofted_above(k, v, flat)
                 if lofted is not None:
-                    found.append(self._solution(k, lofted))
+                    found.append(self._solution(k, lofted, fixed=v))
         else:
             found = self._global(k, v, branch)
         self._finish(k)
@@ -619,7 +791,7 @@ class AimProblem:
                       "angle_deg": math.degrees(top)})
         if best <= 0.0:  # touches the target at the top of its reach: one double root
             self._miss(k, top, v)
-            return [self._solution(k, top)]
+            return [self._solution(k, top, fixed=v)]
         angles, misses = list(scan[0]), list(scan[1])
         j = int(np.searchsorted(angles, top))
         angles.insert(j, top)
@@ -634,19 +806,20 @@ class AimProblem:
                 continue
             guess = self._vacuum_root_in(k, v, angles[i], angles[i + 1])
             if guess is not None:
-                out.append(self._solution(k, guess))
+                out.append(self._solution(k, guess, fixed=v))
                 continue
             code, angle = k.bracketed_root(angles[i], fa, angles[i + 1], fb, inv.VARY_ANGLE, v,
                                            self._root_xtol)
             self._check(code, k, "angle")
             if self._closed_on_a_jump(k):
                 continue
-            out.append(self._solution(k, angle))
+            out.append(self._solution(k, angle, fixed=v))
         return out
 
 
 
     # --- range and speed searches ----------------------------------------------------------
+    @_solve_call
     def max_range(self, landing_height: float) -> tuple[float, float, float]:
         """(angle [rad], range [m], flight time [s]) of the launch that carries farthest
         down to ``landing_height`` [m] at this problem's speed."""
@@ -660,6 +833,7 @@ class AimProblem:
         self._finish(k)
         return angle, best, flight_time
 
+    @_solve_call
     def speed_through(self, theta: float) -> tuple[float, AimSolution]:
         """The launch speed [m/s] at which a launch at elevation ``theta`` [rad] passes
         through the target, and the solution there.  Out of reach (the target at or
@@ -691,10 +865,11 @@ class AimProblem:
         code, v = k.bracketed_root(lo, f_lo, hi, f_hi, inv.VARY_SPEED, theta,
                                    max(1e-12 * hi, 1e-3 * self.tolerance))
         self._check(code, k, "speed")
-        solution = self._solution(k, theta)
+        solution = self._solution(k, theta, inv.VARY_SPEED, v, theta)
         self._finish(k)
         return v, solution
 
+    @_solve_call
     def least_speed(self) -> tuple[float, float]:
         """(speed [m/s], angle [rad]): the least launch speed that reaches the target at
         some angle.  The highest point reachable at the target's distance rises with
@@ -750,7 +925,8 @@ def _columns_of(solution: Any) -> dict[str, float]:
     so a target solved on its own reads exactly what ``angles_through`` reports)."""
     return {"angle_rad": solution._angle, "flight_time_s": solution._flight_time,
             "impact_speed_mps": solution._impact_speed,
-            "impact_angle_rad": solution._impact_angle, "miss_m": solution._miss}
+            "impact_angle_rad": solution._impact_angle, "miss_m": solution._miss,
+            "miss_error_m": solution._miss_error, "meets_tolerance": solution.meets_tolerance}
 
 
 def _parallel(function):
@@ -783,13 +959,15 @@ def _flat_root_of_target(row, static, index, scratch, iout):
                       scratch, iout)
 
 
-def _flat_roots_many_py(rows, static0, index, scratch0, iout0, n_threads, status, angles,
-                        results, evals):
+def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_threads, status,
+                        angles, results, errors, evals):
     """For each target row i (``layout.target_rows``): the search
     :meth:`AimProblem._flat_from_vacuum_guess` makes (``_flat_root`` from its guess with
     its slope, speed and angle tolerance) on the workspace of target i
-    (:func:`_flat_root_of_target`).  Chunks of targets run in parallel, each on its own
-    copy of the arrays of ``lowering.aim_problem``."""
+    (:func:`_flat_root_of_target`), and the answer's verification (:func:`_verify`) as
+    ``AimProblem._solution`` makes it; status INV_NO_BRACKET where the search closed on
+    a jump (as ``_closed_on_a_jump``).  Chunks of targets run in parallel, each on its
+    own copy of the arrays of ``lowering.aim_problem``."""
     bounds = chunk_bounds(rows.shape[0], n_threads)
     for c in numba.prange(bounds.shape[0] - 1):
         static = static0.copy()
@@ -797,6 +975,13 @@ def _flat_roots_many_py(rows, static0, index, scratch0, iout0, n_threads, status
         iout = iout0.copy()
         for i in range(bounds[c], bounds[c + 1]):
             code, angle = _flat_root_of_target(rows[i], static, index, scratch, iout)
+            errors[i] = math.nan
+            if code == inv.INV_OK:
+                if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
+                    code = inv.INV_NO_BRACKET
+                else:
+                    errors[i] = _verify(angle, inv.VARY_ANGLE, rows[i][lay.G_SPEED], static,
+                                        index, scratch, iout)[0]
             status[i] = code
             angles[i] = angle
             for k in range(lay.N_RESULT):
@@ -807,21 +992,24 @@ def _flat_roots_many_py(rows, static0, index, scratch0, iout0, n_threads, status
 _flat_roots_many = _parallel(_flat_roots_many_py)
 
 
-_COLUMNS = ("angle_rad", "flight_time_s", "impact_speed_mps", "impact_angle_rad", "miss_m")
+_COLUMNS = ("angle_rad", "flight_time_s", "impact_speed_mps", "impact_angle_rad", "miss_m",
+            "miss_error_m")
 
 
 def _new_columns(n: int) -> dict[str, np.ndarray]:
     """The columns of a batched aim for ``n`` targets, all unsolved."""
     out = {name: np.full(n, math.nan) for name in _COLUMNS}
     out["solved"] = np.zeros(n, dtype=bool)
+    out["meets_tolerance"] = np.zeros(n, dtype=bool)
     out["batched"] = np.zeros(n, dtype=bool)
     return out
 
 
 def _fill_columns(columns: dict[str, np.ndarray], j: np.ndarray, angle: np.ndarray,
-                  result: np.ndarray) -> None:
-    """Targets ``j`` solved in the batch at ``angle`` with the result slots ``result``
-    (rows of N_RESULT: miss, time, state at the target)."""
+                  result: np.ndarray, error: np.ndarray) -> None:
+    """Targets ``j`` solved in the batch (within the tolerance) at ``angle`` with the
+    result slots ``result`` (rows of N_RESULT: miss, time, state at the target) of the
+    verification flight and the miss's error estimate ``error``."""
     v = lay.R_STATE + lay.S_VELOCITY
     vx, vy, vz = result[:, v], result[:, v + 1], result[:, v + 2]
     vh = np.hypot(vx, vz)
@@ -830,6 +1018,8 @@ def _fill_columns(columns: dict[str, np.ndarray], j: np.ndarray, angle: np.ndarr
     columns["impact_speed_mps"][j] = np.sqrt(vh * vh + vy * vy)
     columns["impact_angle_rad"][j] = np.arctan2(-vy, vh)
     columns["miss_m"][j] = np.abs(result[:, lay.R_MISS])
+    columns["miss_error_m"][j] = error
+    columns["meets_tolerance"][j] = True
     columns["solved"][j] = True
     columns["batched"][j] = True
 
@@ -890,7 +1080,7 @@ class _TargetBatch:
                                       float(self.x[first]), float(self.y[first]),
                                       float(self.floor[first]), o["method"], probe._rtol,
                                       probe._atol, o["max_steps"])
-        Workspace(arrays).reset(probe._ftol, o["max_evaluations"])
+        Workspace(arrays).reset(probe._ftol, o["max_evaluations"], float(probe.max_total_steps))
         rows = lay.target_rows(self.guess[idx], self.slope[idx], self.speed[idx],
                                self.xtol[idx], self.x[idx], self.y[idx], self.floor[idx],
                                self.vacuum_flat[idx], self.vacuum_lofted[idx])
@@ -898,13 +1088,14 @@ class _TargetBatch:
 
 
 def _batch_options(height: float, azimuth: float, tolerance: float, method: str, rtol: float,
-                   atol: float, max_steps: int, max_evaluations: int) -> dict[str, Any]:
+                   atol: float, max_steps: int, max_evaluations: int,
+                   max_total_steps: int) -> dict[str, Any]:
     """The AimProblem options of a batched aim (SI floats in, quantities out)."""
     from .units import Q_
 
     return {"tolerance": Q_(tolerance, "m"), "method": method, "rtol": rtol, "atol": atol,
             "max_steps": max_steps, "max_evaluations": max_evaluations,
-            "height": Q_(height, "m"), "azimuth": Q_(azimuth, "rad")}
+            "max_total_steps": max_total_steps, "height": Q_(height, "m"), "azimuth": Q_(azimuth, "rad")}
 
 
 def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body | None = None,
@@ -913,6 +1104,7 @@ def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
                      method: str = DEFAULT_METHOD, rtol: float = DEFAULT_RTOL,
                      atol: float = DEFAULT_ATOL, max_steps: int = DEFAULT_MAX_STEPS,
                      max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
+                     max_total_steps: int = DEFAULT_MAX_TOTAL_STEPS,
                      threads: int | None = None) -> dict[str, np.ndarray]:
     """The flat-branch launch angle through each target (x[i], y[i]) at speed[i] (SI
     arrays), from one launch height and azimuth, for one body and environment.
@@ -927,7 +1119,8 @@ def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
     flat solution; the numbers are NaN) and ``batched`` (False: solved on its own).
     """
     batch = _TargetBatch(x, y, speed, body, environment, _batch_options(
-        height, azimuth, tolerance, method, rtol, atol, max_steps, max_evaluations))
+        height, azimuth, tolerance, method, rtol, atol, max_steps, max_evaluations,
+        max_total_steps))
     out = _new_columns(batch.n)
     out["flights"] = np.zeros(batch.n, dtype=np.int64)
     ok = batch.ok
@@ -938,16 +1131,16 @@ def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
         status = np.empty(m, dtype=np.int64)
         angles = np.empty(m)
         results = np.empty((m, lay.N_RESULT))
+        errors = np.empty(m)
         evals = np.empty(m)
-        _flat_roots_many(rows, arrays.static, arrays.index, arrays.scratch, arrays.iout,
-                         numba.get_num_threads() if threads is None else int(threads), status,
-                         angles, results, evals)
-        miss = results[:, lay.R_MISS]
         tol = batch.probe.tolerance
-        good = (status == inv.INV_OK) & ~(np.abs(miss) > max(100.0 * tol, _JUMP_MISS)) \
-            & (np.abs(miss) <= tol)
+        _flat_roots_many(rows, tol, arrays.static, arrays.index, arrays.scratch, arrays.iout,
+                         numba.get_num_threads() if threads is None else int(threads), status,
+                         angles, results, errors, evals)
+        miss = np.abs(results[:, lay.R_MISS])
+        good = (status == inv.INV_OK) & (miss + errors <= tol)  # else: AimProblem, flagged
         j = idx[good]
-        _fill_columns(out, j, angles[good], results[good])
+        _fill_columns(out, j, angles[good], results[good], errors[good])
         out["flights"][j] = evals[good].astype(np.int64)
         ok[idx[~good]] = False
     for i in np.flatnonzero(~ok):  # one by one, as the single solver does it
@@ -982,12 +1175,15 @@ def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out
     speed = row[lay.G_SPEED]
     code, flat = _flat_root_of_target(row, static, index, scratch, iout)
     miss = scratch[_MISS]
-    if code != inv.INV_OK or abs(miss) > max(100.0 * tolerance, _JUMP_MISS) \
-            or abs(miss) > tolerance:
+    if code != inv.INV_OK or abs(miss) > max(100.0 * tolerance, _JUMP_MISS):
         return _NEEDS_SINGLE
+    err = _verify(flat, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+    if abs(scratch[_MISS]) + err > tolerance:
+        return _NEEDS_SINGLE  # the single solver flags it
     flat_out[0] = flat
     for k in range(lay.N_RESULT):
         flat_out[1 + k] = scratch[lay.A_RESULT + k]
+    flat_out[1 + lay.N_RESULT] = err
     limit = inv.ANGLE_LIMIT
     scratch[_XTOL] = 1e-10
     code, top, best = _best_reach(flat, limit, inv.VARY_ANGLE, speed, static, index, scratch,
@@ -1017,11 +1213,13 @@ def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out
             return _NEEDS_SINGLE
         if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
             return 0  # closed on a jump: no lofted solution
-    if abs(scratch[_MISS]) > tolerance:
-        return _NEEDS_SINGLE  # the single solver raises here
+    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+    if abs(scratch[_MISS]) + err > tolerance:
+        return _NEEDS_SINGLE  # the single solver flags it
     lofted_out[0] = angle
     for k in range(lay.N_RESULT):
         lofted_out[1 + k] = scratch[lay.A_RESULT + k]
+    lofted_out[1 + lay.N_RESULT] = err
     return 0
 
 
@@ -1048,6 +1246,7 @@ def both_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
                      method: str = DEFAULT_METHOD, rtol: float = DEFAULT_RTOL,
                      atol: float = DEFAULT_ATOL, max_steps: int = DEFAULT_MAX_STEPS,
                      max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
+                     max_total_steps: int = DEFAULT_MAX_TOTAL_STEPS,
                      threads: int | None = None) -> dict[str, dict[str, np.ndarray]]:
     """The flat and the lofted angle through each target, as
     ``AimProblem(...).angles(branch="both")`` finds them (the flat search from the
@@ -1058,7 +1257,8 @@ def both_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
     ``{"flat": columns, "lofted": columns}`` with the columns of
     :func:`flat_angles_many` (``solved`` False where there is no such angle)."""
     batch = _TargetBatch(x, y, speed, body, environment, _batch_options(
-        height, azimuth, tolerance, method, rtol, atol, max_steps, max_evaluations))
+        height, azimuth, tolerance, method, rtol, atol, max_steps, max_evaluations,
+        max_total_steps))
     result = {b: _new_columns(batch.n) for b in ("flat", "lofted")}
     ok = batch.ok
     idx = np.flatnonzero(ok)
@@ -1066,7 +1266,7 @@ def both_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
         arrays, rows = batch.arrays(idx)
         m = idx.size
         status = np.empty(m, dtype=np.int64)
-        outs = {"flat": np.empty((m, 1 + lay.N_RESULT)), "lofted": np.empty((m, 1 + lay.N_RESULT))}
+        outs = {"flat": np.empty((m, 2 + lay.N_RESULT)), "lofted": np.empty((m, 2 + lay.N_RESULT))}
         _both_roots_many(rows, batch.probe.tolerance, arrays.static, arrays.index,
                          arrays.scratch, arrays.iout,
                          numba.get_num_threads() if threads is None else int(threads),
@@ -1074,78 +1274,13 @@ def both_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
         done = status == 0
         for b, o in outs.items():
             have = done & np.isfinite(o[:, 0])
-            _fill_columns(result[b], idx[have], o[have, 0], o[have, 1:])
+            _fill_columns(result[b], idx[have], o[have, 0], o[have, 1:1 + lay.N_RESULT],
+                          o[have, 1 + lay.N_RESULT])
             result[b]["batched"][idx[done]] = True
         ok[idx[~done]] = False
     for i in np.flatnonzero(~ok):  # one by one: each branch as the single solver finds it
         for b in ("flat", "lofted"):
             problem = batch.problem(int(i))
-            try:
-                found = problem.angles(branch=b)
-            except (NoSolutionError, IntegrationLimitError):
-                found = ()
-            if found:
-                for name, value in _columns_of(found[0]).items():
-                    result[b][name][i] = value
-                result[b]["solved"][i] = True
-    return result
-    probe = AimProblem((Q_(float(x[0]), "m"), Q_(float(y[0]), "m")), Q_(float(speed[0]), "m/s"),
-                       body, environment, **options)
-    g = probe.gravity
-    guesses, slopes, xtols, floors, vf, vl = (np.full(n, math.nan) for _ in range(6))
-    ok = np.zeros(n, dtype=bool)
-    for i in range(n):
-        xi, yi, vi = float(x[i]), float(y[i]), float(speed[i])
-        if not (xi > 0.0 and math.isfinite(yi) and vi > 0.0 and math.isfinite(vi)):
-            raise InputError(f"target[{i}]" if not xi > 0.0 or not math.isfinite(yi)
-                             else f"speed[{i}]", (xi, yi, vi),
-                             "x > 0 m, a finite height and a speed > 0 m/s")
-        floors[i] = min(yi, probe.height) - max(xi, 10.0)
-        flat_v, lofted_v = kin.angles_through(xi, yi - probe.height, vi, g)
-        vf[i], vl[i] = float(flat_v), float(lofted_v)
-        if not math.isfinite(flat_v):
-            continue
-        slope = xi / math.cos(flat_v) ** 2 * (1.0 - g * xi * math.tan(flat_v) / (vi * vi))
-        if slope <= 0.05 * xi:
-            continue
-        guesses[i], slopes[i] = float(flat_v), slope
-        xtols[i] = max(0.01 * probe.tolerance / max(abs(slope), xi), _XTOL_FLOOR)
-        ok[i] = True
-    idx = np.flatnonzero(ok)
-    v_slot = 1 + lay.R_STATE + lay.S_VELOCITY
-    if idx.size:
-        arrays = lowering.aim_problem(probe.force, probe.height, probe.azimuth, float(x[idx[0]]),
-                                      float(y[idx[0]]), float(floors[idx[0]]), method, probe._rtol,
-                                      probe._atol, max_steps)
-        Workspace(arrays).reset(probe._ftol, max_evaluations)
-        m = idx.size
-        status = np.empty(m, dtype=np.int64)
-        outs = {"flat": np.empty((m, 1 + lay.N_RESULT)), "lofted": np.empty((m, 1 + lay.N_RESULT))}
-        rows = lay.target_rows(guesses[idx], slopes[idx], speed[idx], xtols[idx], x[idx],
-                               y[idx], floors[idx], vf[idx], vl[idx])
-        _both_roots_many(rows, probe.tolerance, arrays.static, arrays.index, arrays.scratch,
-                         arrays.iout, numba.get_num_threads() if threads is None else int(threads),
-                         status, outs["flat"], outs["lofted"])
-        done = status == 0
-        for b, o in outs.items():
-            have = done & np.isfinite(o[:, 0])
-            j = idx[have]
-            r = o[have]
-            vx, vy, vz = r[:, v_slot], r[:, v_slot + 1], r[:, v_slot + 2]
-            vh = np.hypot(vx, vz)
-            col = result[b]
-            col["angle_rad"][j] = r[:, 0]
-            col["flight_time_s"][j] = r[:, 1 + lay.R_T]
-            col["impact_speed_mps"][j] = np.sqrt(vh * vh + vy * vy)
-            col["impact_angle_rad"][j] = np.arctan2(-vy, vh)
-            col["miss_m"][j] = np.abs(r[:, 1 + lay.R_MISS])
-            col["solved"][j] = True
-            col["batched"][idx[done]] = True
-        ok[idx[~done]] = False
-    for i in np.flatnonzero(~ok):  # one by one: each branch as the single solver finds it
-        for b in ("flat", "lofted"):
-            problem = AimProblem((Q_(float(x[i]), "m"), Q_(float(y[i]), "m")),
-                                 Q_(float(speed[i]), "m/s"), body, environment, **options)
             try:
                 found = problem.angles(branch=b)
             except (NoSolutionError, IntegrationLimitError):

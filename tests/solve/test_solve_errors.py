@@ -117,26 +117,29 @@ def test_a_tiny_evaluation_budget_raises_no_solution_and_never_hangs(call):
     call(400)  # the default budget is enough for the same problem
 
 
-def test_a_tolerance_tighter_than_the_integrator_raises_and_names_rtol():
-    # 1e-17 m is below the round-off of a height of ~1 m (2e-16 m): no flight meets it
-    start = time.perf_counter()
-    with pytest.raises(bl.NoSolutionError) as info:
-        _angles(tolerance="1e-17 m")
-    assert time.perf_counter() - start < 5.0
-    message = str(info.value)
-    assert "rtol" in message and "tolerance=1e-17 m" in message
-    best = info.value.best
-    assert best["miss_m"] > 1e-17
-    assert math.isfinite(best["angle_rad"])
+def test_a_tolerance_tighter_than_the_integrator_returns_flagged_answers():
+    # 1e-17 m is below the round-off of a height of ~1 m (2e-16 m): no flight meets it.
+    # Both branches come back (not discarded), flagged, with their true miss
+    # (tests/solve/test_solve_honesty.py checks that miss against rtol 1e-13 flights).
+    found = _angles(tolerance="1e-17 m")
+    assert len(found) == 2
+    for s, ref in zip(found, _angles()):
+        assert not s.meets_tolerance
+        assert s.miss.m_as("m") > 1e-17
+        assert math.isfinite(s.miss_error.m_as("m"))
+        assert abs(s.angle.m_as("rad") - ref.angle.m_as("rad")) < 1e-6
 
 
 def test_table_drag_lofted_noise_is_reported_not_hidden():
     """The rough-sphere table makes a lofted 86 deg shot's miss noisy at the 1e-7 m level
-    at the default rtol (see test_solve_drag.TABLE_DRAG): asking for 1 nm there must
-    raise, naming rtol, rather than return an angle that does not meet it."""
-    with pytest.raises(bl.NoSolutionError, match="rtol"):
-        solve.angles_through(target=("12.25 m", "0.91 m"), speed="30 m/s", body=bl.presets.get("seed-rigid-body"),
-                             environment=ENV, height="2.5 m", tolerance="1e-9 m", branch="lofted")
+    at the default rtol (see test_solve_drag.TABLE_DRAG): asking for 1 nm there returns
+    the angle flagged (meets_tolerance False) with its verified miss above 1 nm, rather
+    than an angle that claims to meet it."""
+    (s,) = solve.angles_through(target=("12.25 m", "0.91 m"), speed="30 m/s",
+                                body=bl.presets.get("seed-rigid-body"), environment=ENV,
+                                height="2.5 m", tolerance="1e-9 m", branch="lofted")
+    assert not s.meets_tolerance
+    assert s.miss.m_as("m") + s.miss_error.m_as("m") > 1e-9
 
 
 def test_unreachable_is_no_solution_not_input_error():

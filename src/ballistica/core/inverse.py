@@ -22,7 +22,10 @@ down to the floor (the range), which the angle of maximum range maximises.
 method, Newton and secant steps) lives in :mod:`ballistica.search`.
 
 Each flight is one :func:`ballistica.core.flight.integrate_views` without samples
-(``C_NO_SAMPLES``) into a search's scratch buffer (layout: :mod:`.layout`); a
+(``C_NO_SAMPLES``) into a search's scratch buffer (layout: :mod:`.layout`).  Each
+flight adds its attempted steps to the search's ``C_STEPS`` counter and may attempt no
+more than the search has left of its budget ``X_MAX_TOTAL_STEPS`` (a flight stopped by
+that budget reports ``MAX_STEPS``; the caller tells the two apart by the counter).  A
 flight starts with the first step size of the flight before it (``C_FIRST_STEP``,
 written back into the controls; the search resets it).
 """
@@ -38,10 +41,11 @@ from . import status as st
 from ._jit import kernel
 from .events import EV_LINEAR
 from .flight import integrate_views
-from .layout import (A_COUNTERS, A_RESULT, C_DOMAIN, C_EVALS, C_FIRST_STEP, C_FLIGHT_STATUS,
+from .layout import (A_COUNTERS, A_RESULT, A_SETTINGS, C_DOMAIN, C_EVALS, C_FIRST_STEP,
+                     C_FLIGHT_STATUS, C_STEPS, X_MAX_TOTAL_STEPS,
                      E_ARGS, E_DIRECTION, E_KIND, E_TERMINAL, E_VALUE, EV_WIDTH, I_CAPACITY,
                      I_EVENT_CAPACITY, I_EVENTS, I_N_TOTAL, L_AZIMUTH, L_SPIN, L_X0, L_Y0, L_Z0, R_MISS,
-                     R_STATE, R_T, S_ACCEPTED, S_DOMAIN_FLAGS, S_EVENTS, S_POSITION, S_SPIN,
+                     R_STATE, R_T, S_ACCEPTED, S_DOMAIN_FLAGS, S_REJECTED, S_EVENTS, S_POSITION, S_SPIN,
                      S_VELOCITY,
                      T_DISTANCE, T_FLOOR, T_HEIGHT)
 
@@ -50,6 +54,7 @@ INV_OK = 0
 INV_NO_BRACKET = 1      #: no sign change found from the guess along the branch
 INV_MAX_EVALS = 2       #: the evaluation budget ran out
 INV_FLIGHT_FAILED = 3   #: a flight stopped on a limit (max_steps, t_max, non-finite)
+INV_MAX_TOTAL_STEPS = 4  #: the budget of attempted steps of all the search's flights ran out
 
 ANGLE_LIMIT = 0.5 * math.pi - 1e-7  #: rad; searches stay inside (-ANGLE_LIMIT, ANGLE_LIMIT)
 VARY_ANGLE = 0
@@ -105,11 +110,20 @@ def miss_at(x, vary, fixed, static, index, scratch, iout):
         y0[S_SPIN + i] = launch[L_SPIN + i]
     output = lay.output_view(out, iout, cap, cap_ev, False)
     controls = lay.controls_view(static, index)
+    # the search's budget of attempted steps (all its flights together) caps this flight
+    left = scratch[A_SETTINGS + X_MAX_TOTAL_STEPS] - counters[C_STEPS]
+    if left < controls.max_steps:
+        if left < 1.0:
+            counters[C_FLIGHT_STATUS] = st.MAX_STEPS
+            result[R_MISS] = math.nan
+            return st.MAX_STEPS
+        controls = lay.Controls(controls.ctl, int(left))
     code = integrate_views(lay.problem_view(static, index, start),
                            lay.method_view(static, index), controls, output,
                            lay.work_view(work, index[I_N_TOTAL], index[I_EVENTS]))
     stats = output.stats
     counters[C_EVALS] += 1
+    counters[C_STEPS] += stats[S_ACCEPTED] + stats[S_REJECTED]
     if code == st.EVENT and stats[S_ACCEPTED] > 0:
         # the next flight of the search is a close neighbour: start it with this one's
         # first step instead of estimating it again (callers reset it per search)
@@ -138,10 +152,16 @@ def miss_at(x, vary, fixed, static, index, scratch, iout):
 
 @kernel
 def scan(xs, vary, fixed, static, index, scratch, iout, misses):
-    """The miss at each of ``xs`` (NaN where a flight failed)."""
+    """The miss at each of ``xs``; after a failed flight (NaN) the rest are NaN too,
+    unflown (the caller raises on the first failure: no budget spent on the rest)."""
+    failed = False
     for i in range(xs.shape[0]):
-        miss_at(xs[i], vary, fixed, static, index, scratch, iout)
+        if failed:
+            misses[i] = math.nan
+            continue
+        code = miss_at(xs[i], vary, fixed, static, index, scratch, iout)
         misses[i] = scratch[A_RESULT + R_MISS]
+        failed = code != st.EVENT
 
 
 @kernel

@@ -130,12 +130,14 @@ A_TARGET = A_LAUNCH + N_LAUNCH  #: horizontal distance, height, floor height
 A_RESULT = A_TARGET + 3  #: miss, time at the plane (or floor), state there (N_STATE)
 R_MISS, R_T, R_STATE = 0, 1, 2
 N_RESULT = 2 + N_STATE
-A_COUNTERS = A_RESULT + N_RESULT  #: flights flown, OR of domain flags, last failed status
-C_EVALS, C_DOMAIN, C_FLIGHT_STATUS = range(3)
-N_COUNTERS = 3
-A_SETTINGS = A_COUNTERS + N_COUNTERS  #: a search's tolerances and budget
-X_XTOL, X_FTOL, X_MAX_EVALS = range(3)
-N_SETTINGS = 3
+A_COUNTERS = A_RESULT + N_RESULT  #: flights flown, OR of domain flags, last failed status,
+#: attempted steps of all its flights (accepted + rejected)
+C_EVALS, C_DOMAIN, C_FLIGHT_STATUS, C_STEPS = range(4)
+N_COUNTERS = 4
+A_SETTINGS = A_COUNTERS + N_COUNTERS  #: a search's tolerances and budgets
+#: argument tolerance, miss tolerance, most flights, most attempted steps in all
+X_XTOL, X_FTOL, X_MAX_EVALS, X_MAX_TOTAL_STEPS = range(4)
+N_SETTINGS = 4
 N_AIM = A_SETTINGS + N_SETTINGS
 
 # --- target rows of a batched aim (ballistica.search: many targets' searches at once) ------
@@ -234,7 +236,7 @@ class Aim(NamedTuple):
     target: np.ndarray
     result: np.ndarray
     counters: np.ndarray
-    settings: np.ndarray    #: X_XTOL (argument tolerance), X_FTOL (miss), X_MAX_EVALS
+    settings: np.ndarray    #: X_XTOL (argument tolerance), X_FTOL (miss), X_MAX_EVALS, X_MAX_TOTAL_STEPS
 
 
 # --- sizes and offsets (plain Python, compiled with the same source below) -----------------------
