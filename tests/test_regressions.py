@@ -17,7 +17,7 @@ TENNIS = bl.presets.get("tennis-ball")
 
 def test_min_speed_for_a_target_beyond_the_drag_limited_range_is_quick():
     start = time.perf_counter()
-    best = solve.min_speed_to_reach(("300 m", "0 m"), TENNIS)
+    best = solve.min_speed_to_reach(target=("300 m", "0 m"), body=TENNIS)
     assert time.perf_counter() - start < 5.0
     # at that speed the target is just reached: two solutions merge (within tolerance)
     v = best.speed.m_as("m/s")
@@ -109,7 +109,7 @@ def test_cd_lookups_outside_the_physical_domain_are_refused():
 
 def test_max_height_needs_a_downrange_distance():
     with pytest.raises(InputError, match="x"):
-        bl.analytic.max_height_at("30 m/s", "-5 m")
+        bl.analytic.max_height_at(speed="30 m/s", x="-5 m")
 
 
 def test_internal_event_names_are_reserved():
@@ -123,11 +123,11 @@ def test_launch_from_si_checks_the_azimuth():
 
 
 def test_solve_max_range_in_a_vacuum_to_a_higher_landing_is_the_closed_form():
-    got = solve.angle_of_max_range("30 m/s", None, height="0 m", landing_height="5 m")
-    ref = bl.analytic.angle_of_max_range("30 m/s", "0 m", "5 m")
+    got = solve.angle_of_max_range(speed="30 m/s", body=None, height="0 m", landing_height="5 m")
+    ref = bl.analytic.angle_of_max_range(speed="30 m/s", height="0 m", landing_height="5 m")
     assert got.angle.m_as("rad") == pytest.approx(ref.angle.m_as("rad"), abs=1e-12)
     with pytest.raises(InputError, match="landing_height"):
-        solve.angle_of_max_range("30 m/s", TENNIS, landing_height="5 m")
+        solve.angle_of_max_range(speed="30 m/s", body=TENNIS, landing_height="5 m")
 
 
 def test_a_scenario_whose_stops_never_fire_is_a_scenario_error_at_stop(tmp_path):

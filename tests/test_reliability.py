@@ -143,13 +143,13 @@ def test_near_zero_speeds_are_input_errors_or_no_solution():
     with pytest.raises(InputError, match=r"^height_at: got .*allowed: inputs whose answer is a "
                                          "finite number"):
         analytic.height_at(bl.Launch(speed="1e-300 m/s", angle="60 deg"), x="1 m")
-    with pytest.raises(InputError, match="^max_height_at: got \"'1e-300 m/s', '1 m'\""):
-        analytic.max_height_at("1e-300 m/s", "1 m")
+    with pytest.raises(InputError, match="^max_height_at: got \"speed='1e-300 m/s', x='1 m'\""):
+        analytic.max_height_at(speed="1e-300 m/s", x="1 m")
     with pytest.raises(InputError, match=r"^speed: got '1e-300 m/s'; allowed: a speed of at "
                                          r"least 1e-06 m/s for a solver"):
-        solve.aim_point(("10 m", "0 m"), "1e-300 m/s", presets.get("tennis-ball"))
+        solve.aim_point(target=("10 m", "0 m"), speed="1e-300 m/s", body=presets.get("tennis-ball"))
     with pytest.raises(NoSolutionError, match="never gets as far as x = 10 m"):
-        solve.aim_point(("10 m", "0 m"), "1e-6 m/s", presets.get("tennis-ball"))
+        solve.aim_point(target=("10 m", "0 m"), speed="1e-6 m/s", body=presets.get("tennis-ball"))
 
 
 def test_answers_that_would_overflow_are_input_errors():

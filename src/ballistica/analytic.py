@@ -371,8 +371,8 @@ def horizontal_range(launch: Launch, landing_height: QuantityLike = "0 m", *, en
     return Q_(s.speed * math.cos(s.angle) * t, "m")
 
 
-def angle_of_max_range(speed: QuantityLike, height: QuantityLike = "0 m",
-                       landing_height: QuantityLike = "0 m", *, environment: Environment | None = None,
+def angle_of_max_range(*, speed: QuantityLike, height: QuantityLike = "0 m",
+                       landing_height: QuantityLike = "0 m", environment: Environment | None = None,
         gravity: QuantityLike | None = None) -> MaxRange:
     """The launch angle that carries farthest when launched from ``height`` down to
     ``landing_height``: tan(theta*) = v0 / sqrt(v0^2 + 2 g (h - h_land)).  45 deg only
@@ -390,7 +390,8 @@ def angle_of_max_range(speed: QuantityLike, height: QuantityLike = "0 m",
                     Q_(r / (v * math.cos(theta)), "s"))
 
 
-def max_height_at(speed: QuantityLike, x: QuantityLike, height: QuantityLike = "0 m", *, environment: Environment | None = None,
+def max_height_at(*, speed: QuantityLike, x: QuantityLike, height: QuantityLike = "0 m",
+                  environment: Environment | None = None,
         gravity: QuantityLike | None = None) -> tuple[pint.Quantity, pint.Quantity]:
     """Highest point reachable at horizontal distance x from a launch at ``height``
     (the envelope of all paths) and the angle that reaches it."""
@@ -435,7 +436,8 @@ def angles_through(*, speed: QuantityLike, target: Sequence[QuantityLike],
     return (_aim_solution(v, float(flat), x, y - h, g), _aim_solution(v, float(lofted), x, y - h, g))
 
 
-def min_speed_to_reach(target: Sequence[QuantityLike], height: QuantityLike = "0 m", *, environment: Environment | None = None,
+def min_speed_to_reach(*, target: Sequence[QuantityLike], height: QuantityLike = "0 m",
+                       environment: Environment | None = None,
         gravity: QuantityLike | None = None) -> MinSpeed:
     """Least launch speed whose path passes through ``target``, and its angle:
     v^2 = g (dy + sqrt(x^2 + dy^2)), tan(theta) = (dy + sqrt(x^2 + dy^2)) / x."""

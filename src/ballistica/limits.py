@@ -38,11 +38,12 @@ MAX_STEPS = 10_000_000
 #: approached at terminal speed) fails after 10,000 steps, 0.1 to 0.5 s, not 1 to 5 s.
 SOLVE_MAX_STEPS = 10_000
 #: Default ``max_total_steps`` of one solve call: attempted steps (accepted + rejected) of
-#: all its trial flights together.  The costliest step measured here is about 14 us (a
-#: fall at terminal speed through a Reynolds-number table; a typical step costs 0.3 us;
-#: see docs/errors.md, "Bounded work"), so a solve ends within about 1.5 s.  The largest
-#: solve of the test suite attempts 9,500 steps; the median 430.
-SOLVE_MAX_TOTAL_STEPS = 100_000
+#: all its trial flights together.  A step of a solve's trial flight costs 0.3 to 2.5 us
+#: here (1.3 us in the costliest solve of the test suite, the least speed of a tennis ball
+#: to 300 m: 168,000 steps, 0.23 s), so a solve ends within 0.5 s; in the one slow regime
+#: known (flights of ~1e5 s falling at terminal speed, whose decayed velocity components
+#: are subnormal floats) a step costs up to 14 us: 2.8 s (docs/errors.md, "Bounded work").
+SOLVE_MAX_TOTAL_STEPS = 200_000
 #: Largest accepted ``max_total_steps``.
 MAX_TOTAL_STEPS = 100_000_000
 #: Largest accepted ``max_evaluations`` (trial flights) of one solve.

@@ -113,6 +113,40 @@ def _bracketed_root(a, fa, b, fb, vary, fixed, static, index, scratch, iout):
 
 
 @jit
+def _vacuum_miss(x, vary, fixed, static, scratch):
+    """(miss, round-off bound) [m] of the launch x (angle or speed, as ``miss_at``) from
+    the closed form, Eq. (17): y(X) = y0 + (X / c)(s - g X / (2 v^2 c)), c = cos(theta),
+    s = sin(theta), X the target's distance along the azimuth; the bound is 8 eps times
+    the sum of the terms' sizes.  (NaN, NaN) unless the problem is a vacuum (no drag, no
+    lift, no Earth rotation: then the path is that parabola exactly) and the search flight
+    in the result slots reached the target's plane."""
+    params = static[:lay.N_PARAMS]
+    if params[lay.P_DRAG_KIND] != 0.0 or params[lay.P_LIFT_KIND] != 0.0 \
+            or params[lay.P_EARTH] != 0.0 or params[lay.P_EARTH + 1] != 0.0 \
+            or params[lay.P_EARTH + 2] != 0.0:
+        return math.nan, math.nan
+    aim = lay.aim_view(scratch)
+    launch, target, result = aim.launch, aim.target, aim.result
+    theta = x if vary == inv.VARY_ANGLE else fixed
+    v = fixed if vary == inv.VARY_ANGLE else x
+    big_x = target[lay.T_DISTANCE]
+    psi = launch[lay.L_AZIMUTH]
+    d = (result[lay.R_STATE + lay.S_POSITION] - launch[lay.L_X0]) * math.cos(psi) \
+        + (result[lay.R_STATE + lay.S_POSITION + 2] - launch[lay.L_Z0]) * math.sin(psi)
+    c = math.cos(theta)
+    if not (c > 0.0 and v > 0.0 and math.isfinite(big_x)) \
+            or abs(d - big_x) > 1e-9 * (1.0 + abs(big_x)):
+        return math.nan, math.nan
+    g = params[lay.P_GRAVITY]
+    rise = big_x / c * math.sin(theta)
+    fall = g * big_x * big_x / (2.0 * v * v * c * c)
+    y0, y = launch[lay.L_Y0], target[lay.T_HEIGHT]
+    miss = y0 + big_x / c * (math.sin(theta) - g * big_x / (2.0 * v * v * c)) - y
+    bound = 8.0 * 2.220446049250313e-16 * (abs(rise) + abs(fall) + abs(y0) + abs(y))
+    return miss, bound
+
+
+@jit
 def _verify(x, vary, fixed, static, index, scratch, iout):
     """Re-fly the answer ``x`` (the result slots hold its search flight) at tighter
     tolerances and estimate the error of the miss reported; returns (error estimate
@@ -133,12 +167,21 @@ def _verify(x, vary, fixed, static, index, scratch, iout):
       observed contraction when rho < 1/2 (a geometric series), else 10 d (not
       converging: pessimistic, and the answer is flagged unless that is still small).
 
+    In a vacuum (no drag, no lift, no Earth rotation) no flight is needed: the miss is
+    the closed form's (:func:`_vacuum_miss`), exact to round-off.  (Flights there are
+    exact to round-off too, but near vertical the dense output's round-off alone moves
+    the height at the plane by ~1e-9 m on a path 8 km high.)
+
     It stops as soon as the estimate is within half of max(MISS_REL_ACCURACY |miss|,
     MISS_ABS_ACCURACY), after VERIFY_LEVELS flights, at MIN_RTOL, or when the search's
     budgets are spent (then the estimate stays infinite if no re-flight was flown).
     With accurate flights this costs one flight of ~1.8 times the steps (DOP853: the
     steps grow as rtol^(-1/8)).  A re-flight that fails (a limit) leaves the search
     flight's result and an infinite estimate."""
+    exact = _vacuum_miss(x, vary, fixed, static, scratch)
+    if not math.isnan(exact[0]):
+        scratch[_MISS] = exact[0]
+        return exact[1], 0
     ctl = lay.controls_view(static, index).ctl
     rtol0, atol0, first0 = ctl[lay.C_RTOL], ctl[lay.C_ATOL], ctl[lay.C_FIRST_STEP]
     saved = np.empty(lay.N_RESULT)
@@ -699,10 +742,7 @@ class AimProblem:
                 break
             roots.root_update(state, diff(t))
         theta = float(state[roots.R_B])
-        f = self._miss(k, theta, v)
-        if not f >= f0:  # no better than the start (a noisy or one-sided maximum): keep it
-            return theta0, self._miss(k, theta0, v)
-        return theta, f
+        return theta, self._miss(k, theta, v)
 
     @_solve_call
     def angles(self, speed: QuantityLike | float | None = None, branch: str = "both"

@@ -66,9 +66,9 @@ def angles_through(*, target: Sequence[QuantityLike], speed: QuantityLike,
     return found
 
 
-def lowest_angle_clearing(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
+def lowest_angle_clearing(*, obstacle_x: QuantityLike, obstacle_height: QuantityLike,
                           speed: QuantityLike, body: Body | None = None,
-                          environment: Environment | None = None, *,
+                          environment: Environment | None = None,
                           height: QuantityLike = "0 m", margin: QuantityLike = "0 m",
                           ball_radius: QuantityLike = "0 m", **options: Any) -> AimSolution:
     """The least launch angle whose flight passes ``margin`` + ``ball_radius`` above the
@@ -79,9 +79,9 @@ def lowest_angle_clearing(obstacle_x: QuantityLike, obstacle_height: QuantityLik
                           branch="flat", **options)[0]
 
 
-def clearing_angles(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
+def clearing_angles(*, obstacle_x: QuantityLike, obstacle_height: QuantityLike,
                     speed: QuantityLike, body: Body | None = None,
-                    environment: Environment | None = None, *, height: QuantityLike = "0 m",
+                    environment: Environment | None = None, height: QuantityLike = "0 m",
                     margin: QuantityLike = "0 m", ball_radius: QuantityLike = "0 m",
                     **options: Any) -> tuple[AimSolution, AimSolution]:
     """(lowest, highest) launch angles that clear the obstacle, from one search; every
@@ -92,9 +92,9 @@ def clearing_angles(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
     return found[0], found[-1]
 
 
-def highest_angle_clearing(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
+def highest_angle_clearing(*, obstacle_x: QuantityLike, obstacle_height: QuantityLike,
                            speed: QuantityLike, body: Body | None = None,
-                           environment: Environment | None = None, *,
+                           environment: Environment | None = None,
                            height: QuantityLike = "0 m", margin: QuantityLike = "0 m",
                            ball_radius: QuantityLike = "0 m", **options: Any) -> AimSolution:
     """The greatest launch angle below 90 deg that still clears the obstacle."""
@@ -139,8 +139,8 @@ def clearance(launch: Launch, obstacle_x: QuantityLike, obstacle_height: Quantit
     return Clearance(margin > 0.0, True, Q_(y, "m"), Q_(margin, "m"), hit.t)
 
 
-def angle_of_max_range(speed: QuantityLike, body: Body | None = None,
-                       environment: Environment | None = None, *,
+def angle_of_max_range(*, speed: QuantityLike, body: Body | None = None,
+                       environment: Environment | None = None,
                        gravity: QuantityLike | None = None, height: QuantityLike = "0 m",
                        landing_height: QuantityLike = "0 m", **options: Any) -> MaxRange:
     """The launch angle that carries farthest to ``landing_height`` (at or below the
@@ -153,7 +153,8 @@ def angle_of_max_range(speed: QuantityLike, body: Body | None = None,
         plain = options.get("spin") is None and (environment is None or
                                                  environment.earth_rotation is None)
         if lowering.force_model(body, environment).drag is None and plain:  # the closed form
-            return analytic.angle_of_max_range(speed, height, landing_height,
+            return analytic.angle_of_max_range(speed=speed, height=height,
+                                               landing_height=landing_height,
                                                environment=environment or Environment())
         raise InputError("landing_height", landing_height,
                          f"a landing height at or below the launch height {h:g} m (with "
@@ -164,8 +165,8 @@ def angle_of_max_range(speed: QuantityLike, body: Body | None = None,
     return MaxRange(Q_(math.degrees(angle), "deg"), Q_(best, "m"), Q_(flight_time, "s"))
 
 
-def speed_to_reach(target: Sequence[QuantityLike], angle: QuantityLike, body: Body | None = None,
-                   environment: Environment | None = None, *, height: QuantityLike = "0 m",
+def speed_to_reach(*, target: Sequence[QuantityLike], angle: QuantityLike, body: Body | None = None,
+                   environment: Environment | None = None, height: QuantityLike = "0 m",
                    **options: Any) -> tuple[pint.Quantity, AimSolution]:
     """The launch speed at which a launch at ``angle`` passes through ``target``,
     and the solution there.  Out of reach (the target at or above the launch line)
@@ -178,8 +179,8 @@ def speed_to_reach(target: Sequence[QuantityLike], angle: QuantityLike, body: Bo
     return Q_(v, "m/s"), solution
 
 
-def min_speed_to_reach(target: Sequence[QuantityLike], body: Body | None = None,
-                       environment: Environment | None = None, *, height: QuantityLike = "0 m",
+def min_speed_to_reach(*, target: Sequence[QuantityLike], body: Body | None = None,
+                       environment: Environment | None = None, height: QuantityLike = "0 m",
                        **options: Any) -> MinSpeed:
     """The least launch speed that reaches ``target`` at some angle, and that angle.
 
@@ -191,8 +192,8 @@ def min_speed_to_reach(target: Sequence[QuantityLike], body: Body | None = None,
     return MinSpeed(Q_(v, "m/s"), Q_(math.degrees(angle), "deg"))
 
 
-def aim_point(target: Sequence[QuantityLike], speed: QuantityLike, body: Body | None = None,
-              environment: Environment | None = None, *, height: QuantityLike = "0 m",
+def aim_point(*, target: Sequence[QuantityLike], speed: QuantityLike, body: Body | None = None,
+              environment: Environment | None = None, height: QuantityLike = "0 m",
               **options: Any) -> tuple[pint.Quantity, AimSolution]:
     """Seed Example 2 b): how far above the target the barrel's line of sight passes
     when the flat solution is used, and that solution."""
@@ -205,8 +206,8 @@ def aim_point(target: Sequence[QuantityLike], speed: QuantityLike, body: Body | 
     return Q_(aim, "m"), solution
 
 
-def zero(distance: QuantityLike, speed: QuantityLike, body: Body | None = None,
-         environment: Environment | None = None, *, sight_height: QuantityLike = "0 m",
+def zero(*, distance: QuantityLike, speed: QuantityLike, body: Body | None = None,
+         environment: Environment | None = None, sight_height: QuantityLike = "0 m",
          height: QuantityLike = "0 m", **options: Any) -> AimSolution:
     """The bore elevation that "zeros" a sight mounted ``sight_height`` above the bore
     at ``distance``: the flight crosses the (level) line of sight there, i.e. passes

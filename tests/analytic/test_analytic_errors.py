@@ -113,13 +113,13 @@ BAD_CALLS = [
         ("-5 m/s", r"allowed: a finite speed > 0 m/s"), ("0 m/s", r"> 0 m/s"),
         ("nan m/s", r"finite"), ("inf m/s", r"finite"), (30, r"'30 m/s'"), ("", r"empty"),
         ("30 bogons", r"unknown unit"), ("30 kg", r"\[mass\]"), (Q_(3, "m"), r"\[length\]")]),
-    ("speed", lambda v: analytic.angle_of_max_range(v), [
+    ("speed", lambda v: analytic.angle_of_max_range(speed=v), [
         ("-5 m/s", r"> 0 m/s"), (30, r"'30 m/s'"), ("30 m", r"\[length\]")]),
-    ("speed", lambda v: analytic.max_height_at(v, "10 m"), [("-1 m/s", r"> 0 m/s")]),
+    ("speed", lambda v: analytic.max_height_at(speed=v, x="10 m"), [("-1 m/s", r"> 0 m/s")]),
     ("target.x", lambda v: analytic.angles_through(speed="100 m/s", target=(v, "0 m")), [
         (100, r"'100 m'"), ("100 kg", r"\[mass\]"), ("", r"empty"), ("-1 m", r"x > 0 m"),
         ("0 m", r"x > 0 m"), ("nan m", r"finite")]),
-    ("target.y", lambda v: analytic.min_speed_to_reach(("10 m", v)), [
+    ("target.y", lambda v: analytic.min_speed_to_reach(target=("10 m", v)), [
         (2.5, r"'2\.5 m'"), ("2 s", r"\[time\]")]),
     ("target", lambda v: analytic.angles_through(speed="100 m/s", target=v), [
         ("100 m", r"a pair \(x, y\)"), (("1 m", "2 m", "3 m"), r"a pair")]),

@@ -466,7 +466,7 @@ def _brute_force_best_angle(speed, g, h, y_land):
 
 @pytest.mark.parametrize("speed", [5.0, 20.0, 100.0])
 def test_angle_of_max_range_is_45_deg_only_at_zero_height(speed):
-    best = analytic.angle_of_max_range(f"{speed} m/s", gravity=GRAVITY)
+    best = analytic.angle_of_max_range(speed=f"{speed} m/s", gravity=GRAVITY)
     assert best.angle.m_as("deg") == pytest.approx(45.0, abs=1e-12)
     assert best.range.m_as("m") == pytest.approx(speed ** 2 / G, rel=1e-14)
     assert best.flight_time.m_as("s") == pytest.approx(math.sqrt(2) * speed / G, rel=1e-13)
@@ -481,7 +481,7 @@ def test_angle_of_max_range_is_45_deg_only_at_zero_height(speed):
 ])
 def test_angle_of_max_range_from_a_height_against_brute_force(speed, h, y_land):
     theta_ref, r_ref = _brute_force_best_angle(speed, G, h, y_land)
-    best = analytic.angle_of_max_range(f"{speed} m/s", height=f"{h} m",
+    best = analytic.angle_of_max_range(speed=f"{speed} m/s", height=f"{h} m",
                                        landing_height=f"{y_land} m", gravity=GRAVITY)
     theta = best.angle.m_as("rad")
     assert theta == pytest.approx(theta_ref, abs=1e-7)
@@ -501,7 +501,7 @@ def test_angle_of_max_range_from_a_height_against_brute_force(speed, h, y_land):
 
 def test_angle_of_max_range_unreachable_landing_height():
     with pytest.raises(NoSolutionError) as info:
-        analytic.angle_of_max_range("10 m/s", height="0 m", landing_height="6 m", gravity=GRAVITY)
+        analytic.angle_of_max_range(speed="10 m/s", height="0 m", landing_height="6 m", gravity=GRAVITY)
     assert info.value.best["height_m"] == pytest.approx(100.0 / (2 * G))
     assert np.isnan(kin.angle_of_max_range(10.0, G, 0.0, 6.0))
     assert np.isnan(kin.max_range(10.0, G, 0.0, 6.0))
@@ -573,7 +573,7 @@ def test_angles_through_unreachable_carries_the_best_reachable_point(speed, x, y
     assert best["height_m"] < y
     assert "out of reach" in str(info.value)
     # max_height_at says the same (the envelope), in the analytic layer and in the core
-    top, angle = analytic.max_height_at(f"{speed} m/s", f"{x} m", height=f"{h} m", gravity=GRAVITY)
+    top, angle = analytic.max_height_at(speed=f"{speed} m/s", x=f"{x} m", height=f"{h} m", gravity=GRAVITY)
     assert top.m_as("m") == pytest.approx(y_best, abs=1e-9 * max(1.0, abs(y_best)))
     assert angle.m_as("rad") == pytest.approx(th_best, abs=1e-6)
     assert h + float(kin.max_height_at(x, speed, G)) == pytest.approx(top.m_as("m"), rel=1e-15)
@@ -597,7 +597,7 @@ def test_angles_through_refuses_a_target_behind():
                                      (2.0, -500.0, 0.0)])
 def test_min_speed_to_reach(x, y, h):
     target = (f"{x} m", f"{y} m")
-    best = analytic.min_speed_to_reach(target, height=f"{h} m", gravity=GRAVITY)
+    best = analytic.min_speed_to_reach(target=target, height=f"{h} m", gravity=GRAVITY)
     v = best.speed.m_as("m/s")
     # by hand: v_min^2 = g (dy + sqrt(x^2 + dy^2)), the angle bisects the vertical and the sightline
     dy = y - h

@@ -184,7 +184,7 @@ def test_solve_clear_json(capsys):
     data = run_json(capsys, "solve", "clear", "--speed", "30 m/s", "--height", "2.5 m",
                     "--obstacle", "12.25 m", "0.91 m", "--preset", "tennis-ball",
                     "--ball-radius", "3.35 cm")
-    low, high = solve.clearing_angles("12.25 m", "0.91 m", "30 m/s", BALL, CLI_ENV,
+    low, high = solve.clearing_angles(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=BALL, environment=CLI_ENV,
                                       height="2.5 m", ball_radius="3.35 cm")
     assert data["lowest_angle_deg"] == pytest.approx(low.angle.m_as("deg"), abs=1e-12)
     assert data["highest_angle_deg"] == pytest.approx(high.angle.m_as("deg"), abs=1e-12)
@@ -192,9 +192,9 @@ def test_solve_clear_json(capsys):
         [low.angle.m_as("rad"), high.angle.m_as("rad")], abs=1e-15)
     # the single-branch searches agree within the solver's tolerance (1 um at the net:
     # dm/dtheta ~ 560 m/rad at 81.5 deg, so ~2e-9 rad)
-    lowest = solve.lowest_angle_clearing("12.25 m", "0.91 m", "30 m/s", BALL, CLI_ENV,
+    lowest = solve.lowest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=BALL, environment=CLI_ENV,
                                          height="2.5 m", ball_radius="3.35 cm")
-    highest = solve.highest_angle_clearing("12.25 m", "0.91 m", "30 m/s", BALL, CLI_ENV,
+    highest = solve.highest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=BALL, environment=CLI_ENV,
                                            height="2.5 m", ball_radius="3.35 cm")
     assert lowest.angle.m_as("rad") == pytest.approx(low.angle.m_as("rad"), abs=1e-9)
     assert highest.angle.m_as("rad") == pytest.approx(high.angle.m_as("rad"), abs=1e-8)
@@ -202,7 +202,7 @@ def test_solve_clear_json(capsys):
 
 def test_solve_max_range_json(capsys):
     data = run_json(capsys, "solve", "max-range", "--speed", "30 m/s", "--preset", "tennis-ball")
-    ref = solve.angle_of_max_range("30 m/s", BALL, CLI_ENV)
+    ref = solve.angle_of_max_range(speed="30 m/s", body=BALL, environment=CLI_ENV)
     assert set(data) == {"angle_deg", "angle_rad", "range_m", "flight_time_s"}
     assert data["angle_deg"] == pytest.approx(ref.angle.m_as("deg"), abs=1e-12)
     assert data["range_m"] == pytest.approx(ref.range.m_as("m"), abs=1e-12)
@@ -216,7 +216,7 @@ def test_solve_max_range_json(capsys):
 def test_solve_min_speed_json(capsys):
     data = run_json(capsys, "solve", "min-speed", "--target", "20 m", "1 m", "--height", "2.5 m",
                     "--preset", "tennis-ball")
-    ref = solve.min_speed_to_reach(("20 m", "1 m"), BALL, CLI_ENV, height="2.5 m")
+    ref = solve.min_speed_to_reach(target=("20 m", "1 m"), body=BALL, environment=CLI_ENV, height="2.5 m")
     assert set(data) == {"speed_mps", "angle_deg", "angle_rad"}
     assert data["speed_mps"] == pytest.approx(ref.speed.m_as("m/s"), abs=1e-12)
     assert data["angle_deg"] == pytest.approx(ref.angle.m_as("deg"), abs=1e-12)

@@ -187,7 +187,7 @@ def test_reference_angle_at_default_settings_is_within_the_default_tolerance(own
 ])
 def test_angle_of_max_range_with_drag_is_a_maximum_below_45_deg(name, v, h, lo_deg):
     b = body(name)
-    best = solve.angle_of_max_range(f"{v!r} m/s", b, ENV, height=f"{h!r} m")
+    best = solve.angle_of_max_range(speed=f"{v!r} m/s", body=b, environment=ENV, height=f"{h!r} m")
     a, r = best.angle.m_as("deg"), best.range.m_as("m")
     vacuum = v / G * math.sqrt(v * v + 2 * G * h)
     assert a < 45.0 and r < vacuum
@@ -217,7 +217,7 @@ def test_angle_of_max_range_with_drag_is_a_maximum_below_45_deg(name, v, h, lo_d
 
 @pytest.fixture(scope="module")
 def min_speed():
-    return solve.min_speed_to_reach(("20 m", "1 m"), PEER_BALL, PEER_ENV, height="2.5 m")
+    return solve.min_speed_to_reach(target=("20 m", "1 m"), body=PEER_BALL, environment=PEER_ENV, height="2.5 m")
 
 
 def _through(v):
@@ -226,7 +226,7 @@ def _through(v):
 
 def test_min_speed_is_where_the_two_solutions_merge(min_speed):
     v, angle = min_speed.speed.m_as("m/s"), min_speed.angle.m_as("rad")
-    vacuum = bl.analytic.min_speed_to_reach(("20 m", "1 m"), height="2.5 m", gravity="9.81 m/s^2")
+    vacuum = bl.analytic.min_speed_to_reach(target=("20 m", "1 m"), height="2.5 m", gravity="9.81 m/s^2")
     assert v > vacuum.speed.m_as("m/s")  # drag makes it harder
     # at the double root a miss of 1 um allows sqrt(2 tol / |m''|) ~ 1e-4 rad of angle
     at_min = _through(v)
@@ -249,11 +249,11 @@ def test_min_speed_is_where_the_two_solutions_merge(min_speed):
 def test_speed_to_reach_agrees_with_angles_through_and_min_speed(min_speed):
     v_min, a_min = min_speed.speed.m_as("m/s"), min_speed.angle.m_as("deg")
     # at the min-speed angle the speed needed is the min speed (a stationary point)
-    v, sol = solve.speed_to_reach(("20 m", "1 m"), f"{a_min!r} deg", PEER_BALL, PEER_ENV,
+    v, sol = solve.speed_to_reach(target=("20 m", "1 m"), angle=f"{a_min!r} deg", body=PEER_BALL, environment=PEER_ENV,
                                   height="2.5 m")
     assert v.m_as("m/s") == pytest.approx(v_min, rel=1e-8)
     for angle in (0.0, 5.0, 20.0, 60.0, 75.0):
-        v, sol = solve.speed_to_reach(("20 m", "1 m"), f"{angle} deg", PEER_BALL, PEER_ENV,
+        v, sol = solve.speed_to_reach(target=("20 m", "1 m"), angle=f"{angle} deg", body=PEER_BALL, environment=PEER_ENV,
                                       height="2.5 m")
         speed = v.m_as("m/s")
         assert speed > v_min

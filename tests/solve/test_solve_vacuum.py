@@ -111,8 +111,8 @@ def test_lowest_and_highest_angle_clearing(margin, radius):
     ref = analytic.angles_through(speed="30 m/s", target=("12.25 m", f"{top!r} m"), height="2.5 m",
                                   gravity=GRAVITY)
     kw = dict(height="2.5 m", margin=margin, ball_radius=radius)
-    low = solve.lowest_angle_clearing("12.25 m", "0.91 m", "30 m/s", None, ENV, **kw)
-    high = solve.highest_angle_clearing("12.25 m", "0.91 m", "30 m/s", None, ENV, **kw)
+    low = solve.lowest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=None, environment=ENV, **kw)
+    high = solve.highest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=None, environment=ENV, **kw)
     _same_solution(low, ref[0])
     _same_solution(high, ref[1])
     # a larger margin narrows the window from both sides
@@ -126,7 +126,7 @@ def test_lowest_and_highest_angle_clearing(margin, radius):
 
 @pytest.mark.parametrize("v", [10.0, 30.0, 100.0])
 def test_angle_of_max_range_from_the_ground_is_45_deg(v):
-    best = solve.angle_of_max_range(f"{v} m/s", None, ENV)
+    best = solve.angle_of_max_range(speed=f"{v} m/s", body=None, environment=ENV)
     assert best.angle.m_as("rad") == pytest.approx(math.pi / 4, abs=RAD_AT_MAXIMUM)
     assert best.range.m_as("m") == pytest.approx(v * v / G, abs=NM)
     # the seed's Eq. (21) prints 2 v0^2/g; ERRATA: 10.194 m at 10 m/s, not 20.387 m
@@ -139,7 +139,7 @@ def test_angle_of_max_range_from_the_ground_is_45_deg(v):
 def test_angle_of_max_range_from_a_height(v, h):
     theta = math.atan(v / math.sqrt(v * v + 2 * G * h))
     r = v / G * math.sqrt(v * v + 2 * G * h)
-    best = solve.angle_of_max_range(f"{v} m/s", None, ENV, height=f"{h} m")
+    best = solve.angle_of_max_range(speed=f"{v} m/s", body=None, environment=ENV, height=f"{h} m")
     assert best.angle.m_as("rad") == pytest.approx(theta, abs=RAD_AT_MAXIMUM)
     assert best.angle.m_as("deg") < 45.0
     assert best.range.m_as("m") == pytest.approx(r, abs=NM)
@@ -150,7 +150,7 @@ def test_angle_of_max_range_from_a_height(v, h):
     t_ref = (vy + math.sqrt(vy * vy + 2 * G * h)) / G
     assert best.flight_time.m_as("s") == pytest.approx(t_ref, abs=TIME)
     assert best.flight_time.m_as("s") == pytest.approx(r / (v * math.cos(theta)), abs=1e-7)
-    ref = analytic.angle_of_max_range(f"{v} m/s", height=f"{h} m", gravity=GRAVITY)
+    ref = analytic.angle_of_max_range(speed=f"{v} m/s", height=f"{h} m", gravity=GRAVITY)
     assert best.range.m_as("m") == pytest.approx(ref.range.m_as("m"), abs=NM)
 
 
@@ -166,7 +166,7 @@ def test_speed_to_reach_equals_closed_form(target, angle, height):
     x, dy = _m(target[0]), _m(target[1]) - _m(height)
     theta = math.radians(angle)
     v_ref = math.sqrt(G * x * x / (2 * math.cos(theta) ** 2 * (x * math.tan(theta) - dy)))
-    speed, sol = solve.speed_to_reach(target, f"{angle} deg", None, ENV, height=height)
+    speed, sol = solve.speed_to_reach(target=target, angle=f"{angle} deg", body=None, environment=ENV, height=height)
     assert speed.m_as("m/s") == pytest.approx(v_ref, abs=SPEED)
     assert sol.angle.m_as("rad") == pytest.approx(theta, abs=1e-15)
     assert sol.flight_time.m_as("s") == pytest.approx(x / (v_ref * math.cos(theta)), abs=TIME)
@@ -175,7 +175,7 @@ def test_speed_to_reach_equals_closed_form(target, angle, height):
 
 def test_speed_to_reach_refuses_a_target_on_or_above_the_launch_line():
     with pytest.raises(bl.NoSolutionError) as info:
-        solve.speed_to_reach(("20 m", "5 m"), "5 deg", None, ENV)
+        solve.speed_to_reach(target=("20 m", "5 m"), angle="5 deg", body=None, environment=ENV)
     assert info.value.best["line_height_m"] == pytest.approx(20 * math.tan(math.radians(5)),
                                                              abs=NM)
 
@@ -191,17 +191,17 @@ def test_min_speed_to_reach_equals_closed_form(target, height):
     x, dy = _m(target[0]), _m(target[1]) - _m(height)
     r = math.hypot(x, dy)
     v_ref, theta_ref = math.sqrt(G * (dy + r)), math.atan2(dy + r, x)
-    best = solve.min_speed_to_reach(target, None, ENV, height=height)
+    best = solve.min_speed_to_reach(target=target, body=None, environment=ENV, height=height)
     assert best.speed.m_as("m/s") == pytest.approx(v_ref, abs=SPEED)
     assert best.angle.m_as("rad") == pytest.approx(theta_ref, abs=RAD_AT_MAXIMUM)
-    ref = analytic.min_speed_to_reach(target, height=height, gravity=GRAVITY)
+    ref = analytic.min_speed_to_reach(target=target, height=height, gravity=GRAVITY)
     assert best.speed.m_as("m/s") == pytest.approx(ref.speed.m_as("m/s"), abs=SPEED)
 
 
 # --- aiming ----------------------------------------------------------------------------------
 
 def test_aim_point_seed_example_2b():
-    aim, sol = solve.aim_point(("100 m", "0 m"), "100 m/s", None, ENV)
+    aim, sol = solve.aim_point(target=("100 m", "0 m"), speed="100 m/s", body=None, environment=ENV)
     flat, _ = analytic.angles_through(speed="100 m/s", target=("100 m", "0 m"), gravity=GRAVITY)
     _same_solution(sol, flat)
     # ERRATA: 4.917 m with the exact angle 0.049129 rad (the seed's 4.904 m uses 0.049 rad)
@@ -212,7 +212,7 @@ def test_aim_point_seed_example_2b():
 
 
 def test_aim_point_from_a_height_to_a_lower_target():
-    aim, sol = solve.aim_point(("20 m", "1 m"), "30 m/s", None, ENV, height="2.5 m")
+    aim, sol = solve.aim_point(target=("20 m", "1 m"), speed="30 m/s", body=None, environment=ENV, height="2.5 m")
     flat, _ = analytic.angles_through(speed="30 m/s", target=("20 m", "1 m"), height="2.5 m", gravity=GRAVITY)
     _same_solution(sol, flat)
     assert aim.m_as("m") == pytest.approx(2.5 + 20 * math.tan(flat.angle.m_as("rad")) - 1.0, abs=NM)
@@ -221,7 +221,7 @@ def test_aim_point_from_a_height_to_a_lower_target():
 @pytest.mark.parametrize("sight", ["0 m", "5 cm", "-2 cm"])
 def test_zero_with_a_sight_height(sight):
     s = _m(sight)
-    got = solve.zero("100 m", "100 m/s", None, ENV, sight_height=sight, height="1 m")
+    got = solve.zero(distance="100 m", speed="100 m/s", body=None, environment=ENV, sight_height=sight, height="1 m")
     flat, _ = analytic.angles_through(speed="100 m/s", target=("100 m", f"{1.0 + s!r} m"), height="1 m",
                                       gravity=GRAVITY)
     _same_solution(got, flat)

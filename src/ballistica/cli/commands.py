@@ -541,7 +541,8 @@ def solve_clear(speed: str = typer.Option(..., "--speed"),
 
     body = _body(preset, mass, diameter, drag, vacuum, bc, form_factor)
     env = _environment(gravity, vacuum, latitude, bearing)
-    low, high = solve.clearing_angles(obstacle[0], obstacle[1], speed, body, env, height=height,
+    low, high = solve.clearing_angles(obstacle_x=obstacle[0], obstacle_height=obstacle[1],
+                                      speed=speed, body=body, environment=env, height=height,
                                       margin=margin, ball_radius=ball_radius,
                                       spin=_solve_spin(preset, spin, spin_axis))
     _show_solutions(f"clearing {obstacle[1]} at {obstacle[0]} at {speed}", (low, high), json_out,
@@ -564,7 +565,8 @@ def solve_max_range(speed: str = typer.Option(..., "--speed"),
     from .. import solve
 
     body = _body(preset, mass, diameter, drag, vacuum, bc, form_factor)
-    best = solve.angle_of_max_range(speed, body, _environment(gravity, vacuum, latitude, bearing),
+    best = solve.angle_of_max_range(
+        speed=speed, body=body, environment=_environment(gravity, vacuum, latitude, bearing),
                                     height=height, landing_height=landing_height,
                                     spin=_solve_spin(preset, spin, spin_axis))
     data = best.as_si_dict()
@@ -588,7 +590,8 @@ def solve_min_speed(target: tuple[str, str] = typer.Option(..., "--target"),
     from .. import solve
 
     body = _body(preset, mass, diameter, drag, vacuum, bc, form_factor)
-    best = solve.min_speed_to_reach(target, body, _environment(gravity, vacuum, latitude, bearing),
+    best = solve.min_speed_to_reach(
+        target=target, body=body, environment=_environment(gravity, vacuum, latitude, bearing),
                                     height=height, spin=_solve_spin(preset, spin, spin_axis))
     data = best.as_si_dict()
     if json_out:

@@ -81,7 +81,8 @@ def solve() -> Report:
     )
     ball = presets.get("tennis-ball")
     air = Environment(gravity=GRAVITY)
-    low, high = inverse.clearing_angles(NET_X, NET_HEIGHT, SPEED, ball, air, height=HEIGHT)
+    low, high = inverse.clearing_angles(obstacle_x=NET_X, obstacle_height=NET_HEIGHT, speed=SPEED,
+                                        body=ball, environment=air, height=HEIGHT)
     c.answers["with_drag"] = {"body": ball.name, "min_angle_deg": low.angle.m_as("deg"),
                               "min_angle_rad": low.angle.m_as("rad"), "max_angle_deg": high.angle.m_as("deg"),
                               "time_to_net_s": low.flight_time.m_as("s")}
