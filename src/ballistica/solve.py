@@ -7,8 +7,14 @@ agree with the closed forms to round-off.  Every answer is found by flying the
 projectile (:mod:`ballistica.core.inverse`): a miss function of the launch angle is
 bracketed on the branch asked for, then Brent's method closes in.  Tolerances are
 physical: ``tolerance`` is the largest acceptable miss at the target (default 1 um).
-Every search is bounded by ``max_evaluations`` flights; running out raises
-:class:`~ballistica.errors.NoSolutionError` rather than hanging.
+Each answer is re-flown at tighter tolerances before it is returned: its ``miss`` is
+the true miss to 10 % or 1e-9 m, and ``meets_tolerance`` is False for a branch that
+reaches only a looser miss (returned, flagged, not discarded; docs/errors.md, "What a
+solve's answer promises").  Every search is bounded by ``max_evaluations`` flights and
+every call by ``max_total_steps`` attempted steps of all its flights; running out
+raises :class:`~ballistica.errors.SearchBudgetError` (a NoSolutionError) rather than
+hanging.  Every argument is a keyword, with the names :mod:`ballistica.analytic` uses
+for the same question.
 """
 
 from __future__ import annotations
@@ -51,11 +57,13 @@ def angles_through(*, target: Sequence[QuantityLike], speed: QuantityLike,
     environment= or gravity=), with a body and drag.
 
     Each :class:`~ballistica.analytic.AimSolution` has the flight time to the target,
-    the speed and angle of impact there, and the miss achieved (< ``tolerance``).
+    the speed and angle of impact there, the verified miss and its error estimate, and
+    ``meets_tolerance`` (False: this branch gets no closer than ``miss``, more than
+    ``tolerance``; it is returned all the same).
     Raises :class:`NoSolutionError` when the target is out of reach; its ``best`` has
     the highest point reachable at that x and the angle reaching it.  ``options``:
     gravity (a shortcut for ``environment=Environment(gravity=...)``), tolerance, method,
-    rtol, atol, max_steps, max_evaluations, azimuth, and ``spin`` (a
+    rtol, atol, max_steps, max_evaluations, max_total_steps, azimuth, and ``spin`` (a
     :class:`~ballistica.launch.Spin` or its spec: every flight of the search launches with
     it; a gyro axis, which follows the varied angle, is refused).
     """
@@ -232,9 +240,10 @@ def flat_angles(*, target: Sequence[Any], speed: Any, body: Body | None = None,
     the last bit of the angle (see :func:`ballistica.search.flat_angles_many`).
 
     Returns SI arrays: ``angle_rad``, ``angle_deg``, ``flight_time_s``,
-    ``impact_speed_mps``, ``impact_angle_deg``, ``miss_m``, ``flights`` and
-    ``solved`` (False where the target is out of reach: the numbers are NaN).
-    ``options``: method, rtol, atol, max_steps, max_evaluations, threads.
+    ``impact_speed_mps``, ``impact_angle_deg``, ``miss_m`` (verified, as the single
+    solver's), ``miss_error_m``, ``meets_tolerance``, ``flights`` and ``solved`` (False
+    where the target is out of reach: the numbers are NaN).
+    ``options``: method, rtol, atol, max_steps, max_evaluations, max_total_steps, threads.
     """
     from .search import flat_angles_many
     from .units import quantity
