@@ -168,6 +168,19 @@ def test_batched_aims_carry_the_same_flag_and_verified_miss():
     assert not both["lofted"]["meets_tolerance"][1]  # the near-vertical root, flagged
 
 
+def test_cli_shows_the_flag(capsys):
+    import json
+
+    assert main(["solve", "angle", "--speed", "340 m/s", "--target", "0.01 m", "0 m",
+                 "--vacuum", "--gravity", "9.81 m/s^2", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [s["meets_tolerance"] for s in data["solutions"]] == [True, False]
+    assert main(["solve", "angle", "--speed", "340 m/s", "--target", "0.01 m", "0 m",
+                 "--vacuum", "--gravity", "9.81 m/s^2"]) == 0
+    out = capsys.readouterr().out
+    assert " *" in out and "not within the tolerance" in out
+
+
 # --- bounded work -------------------------------------------------------------------------------
 
 SOCCER_FAR = dict(target=("1e15 m", "-1 m"), speed="236.201 m/s", height="36.4773 m")

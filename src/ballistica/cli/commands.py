@@ -493,8 +493,11 @@ def _show_solutions(title: str, solutions, json_out: bool, extra: dict | None = 
         d = s.as_si_dict()
         table.add_row(f"{d['angle_deg']:.6f}", f"{d['angle_rad']:.8f}", f"{d['flight_time_s']:.6f}",
                       f"{d['impact_speed_mps']:.4f}", f"{d['impact_angle_deg']:.4f}",
-                      f"{d['miss_m']:.2e}")
+                      f"{d['miss_m']:.2e}" + ("" if d["meets_tolerance"] else " *"))
     console.print(table)
+    if not all(s.meets_tolerance for s in solutions):
+        console.print("  * not within the tolerance: the closest this branch gets (the miss "
+                      "is verified); tighten rtol/atol or loosen --tolerance")
     for k, v in (extra or {}).items():
         console.print(f"  {k} = {_fmt(v)}")
 
