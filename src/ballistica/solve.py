@@ -7,8 +7,14 @@ agree with the closed forms to round-off.  Every answer is found by flying the
 projectile (:mod:`ballistica.core.inverse`): a miss function of the launch angle is
 bracketed on the branch asked for, then Brent's method closes in.  Tolerances are
 physical: ``tolerance`` is the largest acceptable miss at the target (default 1 um).
-Every search is bounded by ``max_evaluations`` flights; running out raises
-:class:`~ballistica.errors.NoSolutionError` rather than hanging.
+Each answer is re-flown at tighter tolerances before it is returned: its ``miss`` is
+the true miss to 10 % or 1e-9 m, and ``meets_tolerance`` is False for a branch that
+reaches only a looser miss (returned, flagged, not discarded; docs/errors.md, "What a
+solve's answer promises").  Every search is bounded by ``max_evaluations`` flights and
+every call by ``max_total_steps`` attempted steps of all its flights; running out
+raises :class:`~ballistica.errors.SearchBudgetError` (a NoSolutionError) rather than
+hanging.  Every argument is a keyword, with the names :mod:`ballistica.analytic` uses
+for the same question.
 """
 
 from __future__ import annotations
@@ -51,11 +57,13 @@ def angles_through(*, target: Sequence[QuantityLike], speed: QuantityLike,
     environment= or gravity=), with a body and drag.
 
     Each :class:`~ballistica.analytic.AimSolution` has the flight time to the target,
-    the speed and angle of impact there, and the miss achieved (< ``tolerance``).
+    the speed and angle of impact there, the verified miss and its error estimate, and
+    ``meets_tolerance`` (False: this branch gets no closer than ``miss``, more than
+    ``tolerance``; it is returned all the same).
     Raises :class:`NoSolutionError` when the target is out of reach; its ``best`` has
     the highest point reachable at that x and the angle reaching it.  ``options``:
     gravity (a shortcut for ``environment=Environment(gravity=...)``), tolerance, method,
-    rtol, atol, max_steps, max_evaluations, azimuth, and ``spin`` (a
+    rtol, atol, max_steps, max_evaluations, max_total_steps, azimuth, and ``spin`` (a
     :class:`~ballistica.launch.Spin` or its spec: every flight of the search launches with
     it; a gyro axis, which follows the varied angle, is refused).
     """
@@ -66,9 +74,9 @@ def angles_through(*, target: Sequence[QuantityLike], speed: QuantityLike,
     return found
 
 
-def lowest_angle_clearing(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
+def lowest_angle_clearing(*, obstacle_x: QuantityLike, obstacle_height: QuantityLike,
                           speed: QuantityLike, body: Body | None = None,
-                          environment: Environment | None = None, *,
+                          environment: Environment | None = None,
                           height: QuantityLike = "0 m", margin: QuantityLike = "0 m",
                           ball_radius: QuantityLike = "0 m", **options: Any) -> AimSolution:
     """The least launch angle whose flight passes ``margin`` + ``ball_radius`` above the
@@ -79,9 +87,9 @@ def lowest_angle_clearing(obstacle_x: QuantityLike, obstacle_height: QuantityLik
                           branch="flat", **options)[0]
 
 
-def clearing_angles(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
+def clearing_angles(*, obstacle_x: QuantityLike, obstacle_height: QuantityLike,
                     speed: QuantityLike, body: Body | None = None,
-                    environment: Environment | None = None, *, height: QuantityLike = "0 m",
+                    environment: Environment | None = None, height: QuantityLike = "0 m",
                     margin: QuantityLike = "0 m", ball_radius: QuantityLike = "0 m",
                     **options: Any) -> tuple[AimSolution, AimSolution]:
     """(lowest, highest) launch angles that clear the obstacle, from one search; every
@@ -92,9 +100,9 @@ def clearing_angles(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
     return found[0], found[-1]
 
 
-def highest_angle_clearing(obstacle_x: QuantityLike, obstacle_height: QuantityLike,
+def highest_angle_clearing(*, obstacle_x: QuantityLike, obstacle_height: QuantityLike,
                            speed: QuantityLike, body: Body | None = None,
-                           environment: Environment | None = None, *,
+                           environment: Environment | None = None,
                            height: QuantityLike = "0 m", margin: QuantityLike = "0 m",
                            ball_radius: QuantityLike = "0 m", **options: Any) -> AimSolution:
     """The greatest launch angle below 90 deg that still clears the obstacle."""
@@ -139,8 +147,8 @@ def clearance(launch: Launch, obstacle_x: QuantityLike, obstacle_height: Quantit
     return Clearance(margin > 0.0, True, Q_(y, "m"), Q_(margin, "m"), hit.t)
 
 
-def angle_of_max_range(speed: QuantityLike, body: Body | None = None,
-                       environment: Environment | None = None, *,
+def angle_of_max_range(*, speed: QuantityLike, body: Body | None = None,
+                       environment: Environment | None = None,
                        gravity: QuantityLike | None = None, height: QuantityLike = "0 m",
                        landing_height: QuantityLike = "0 m", **options: Any) -> MaxRange:
     """The launch angle that carries farthest to ``landing_height`` (at or below the
@@ -153,7 +161,8 @@ def angle_of_max_range(speed: QuantityLike, body: Body | None = None,
         plain = options.get("spin") is None and (environment is None or
                                                  environment.earth_rotation is None)
         if lowering.force_model(body, environment).drag is None and plain:  # the closed form
-            return analytic.angle_of_max_range(speed, height, landing_height,
+            return analytic.angle_of_max_range(speed=speed, height=height,
+                                               landing_height=landing_height,
                                                environment=environment or Environment())
         raise InputError("landing_height", landing_height,
                          f"a landing height at or below the launch height {h:g} m (with "
@@ -164,8 +173,8 @@ def angle_of_max_range(speed: QuantityLike, body: Body | None = None,
     return MaxRange(Q_(math.degrees(angle), "deg"), Q_(best, "m"), Q_(flight_time, "s"))
 
 
-def speed_to_reach(target: Sequence[QuantityLike], angle: QuantityLike, body: Body | None = None,
-                   environment: Environment | None = None, *, height: QuantityLike = "0 m",
+def speed_to_reach(*, target: Sequence[QuantityLike], angle: QuantityLike, body: Body | None = None,
+                   environment: Environment | None = None, height: QuantityLike = "0 m",
                    **options: Any) -> tuple[pint.Quantity, AimSolution]:
     """The launch speed at which a launch at ``angle`` passes through ``target``,
     and the solution there.  Out of reach (the target at or above the launch line)
@@ -178,8 +187,8 @@ def speed_to_reach(target: Sequence[QuantityLike], angle: QuantityLike, body: Bo
     return Q_(v, "m/s"), solution
 
 
-def min_speed_to_reach(target: Sequence[QuantityLike], body: Body | None = None,
-                       environment: Environment | None = None, *, height: QuantityLike = "0 m",
+def min_speed_to_reach(*, target: Sequence[QuantityLike], body: Body | None = None,
+                       environment: Environment | None = None, height: QuantityLike = "0 m",
                        **options: Any) -> MinSpeed:
     """The least launch speed that reaches ``target`` at some angle, and that angle.
 
@@ -191,8 +200,8 @@ def min_speed_to_reach(target: Sequence[QuantityLike], body: Body | None = None,
     return MinSpeed(Q_(v, "m/s"), Q_(math.degrees(angle), "deg"))
 
 
-def aim_point(target: Sequence[QuantityLike], speed: QuantityLike, body: Body | None = None,
-              environment: Environment | None = None, *, height: QuantityLike = "0 m",
+def aim_point(*, target: Sequence[QuantityLike], speed: QuantityLike, body: Body | None = None,
+              environment: Environment | None = None, height: QuantityLike = "0 m",
               **options: Any) -> tuple[pint.Quantity, AimSolution]:
     """Seed Example 2 b): how far above the target the barrel's line of sight passes
     when the flat solution is used, and that solution."""
@@ -205,8 +214,8 @@ def aim_point(target: Sequence[QuantityLike], speed: QuantityLike, body: Body | 
     return Q_(aim, "m"), solution
 
 
-def zero(distance: QuantityLike, speed: QuantityLike, body: Body | None = None,
-         environment: Environment | None = None, *, sight_height: QuantityLike = "0 m",
+def zero(*, distance: QuantityLike, speed: QuantityLike, body: Body | None = None,
+         environment: Environment | None = None, sight_height: QuantityLike = "0 m",
          height: QuantityLike = "0 m", **options: Any) -> AimSolution:
     """The bore elevation that "zeros" a sight mounted ``sight_height`` above the bore
     at ``distance``: the flight crosses the (level) line of sight there, i.e. passes
@@ -231,9 +240,10 @@ def flat_angles(*, target: Sequence[Any], speed: Any, body: Body | None = None,
     the last bit of the angle (see :func:`ballistica.search.flat_angles_many`).
 
     Returns SI arrays: ``angle_rad``, ``angle_deg``, ``flight_time_s``,
-    ``impact_speed_mps``, ``impact_angle_deg``, ``miss_m``, ``flights`` and
-    ``solved`` (False where the target is out of reach: the numbers are NaN).
-    ``options``: method, rtol, atol, max_steps, max_evaluations, threads.
+    ``impact_speed_mps``, ``impact_angle_deg``, ``miss_m`` (verified, as the single
+    solver's), ``miss_error_m``, ``meets_tolerance``, ``flights`` and ``solved`` (False
+    where the target is out of reach: the numbers are NaN).
+    ``options``: method, rtol, atol, max_steps, max_evaluations, max_total_steps, threads.
     """
     from .search import flat_angles_many
     from .units import quantity

@@ -64,26 +64,26 @@ def test_a_bare_number_shows_both_spellings():
 
 
 @pytest.mark.parametrize("call, field", [
-    (lambda: solve.lowest_angle_clearing("12.25 m", "0.91 m", "30 m/s", BALL, ENV,
+    (lambda: solve.lowest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=BALL, environment=ENV,
                                          margin="-1 cm"), "margin"),
-    (lambda: solve.highest_angle_clearing("12.25 m", "0.91 m", "30 m/s", BALL, ENV,
+    (lambda: solve.highest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 m", speed="30 m/s", body=BALL, environment=ENV,
                                           ball_radius="-1 cm"), "ball_radius"),
-    (lambda: solve.lowest_angle_clearing("0 m", "0.91 m", "30 m/s", BALL, ENV), "target.x"),
-    (lambda: solve.lowest_angle_clearing("12.25 m", "0.91 kg", "30 m/s", BALL, ENV),
+    (lambda: solve.lowest_angle_clearing(obstacle_x="0 m", obstacle_height="0.91 m", speed="30 m/s", body=BALL, environment=ENV), "target.x"),
+    (lambda: solve.lowest_angle_clearing(obstacle_x="12.25 m", obstacle_height="0.91 kg", speed="30 m/s", body=BALL, environment=ENV),
      "obstacle_height"),
     (lambda: solve.clearance(SERVE, "-1 m", "0.91 m", BALL, ENV), "obstacle_x"),
     (lambda: solve.clearance(SERVE, "12.25 m", "0.91 m", BALL, ENV, ball_radius="-3 cm"),
      "ball_radius"),
-    (lambda: solve.angle_of_max_range("30 m/s", BALL, ENV, landing_height="1 m"),
+    (lambda: solve.angle_of_max_range(speed="30 m/s", body=BALL, environment=ENV, landing_height="1 m"),
      "landing_height"),
-    (lambda: solve.angle_of_max_range("0 m/s", BALL, ENV), "speed"),
-    (lambda: solve.speed_to_reach(TARGET, "90 deg", BALL, ENV), "angle"),
-    (lambda: solve.speed_to_reach(TARGET, "10", BALL, ENV), "angle"),
-    (lambda: solve.speed_to_reach(("-1 m", "0 m"), "10 deg", BALL, ENV), "target.x"),
-    (lambda: solve.min_speed_to_reach(("0 m", "1 m"), BALL, ENV), "target.x"),
-    (lambda: solve.min_speed_to_reach(("10 m", "1 m"), BALL, ENV, height="nan m"), "height"),
-    (lambda: solve.aim_point(TARGET, "30 m/s", BALL, ENV, height="2.5 kg"), "height"),
-    (lambda: solve.zero("100 m", "100 m/s", BALL, ENV, sight_height="5 s"), "sight_height"),
+    (lambda: solve.angle_of_max_range(speed="0 m/s", body=BALL, environment=ENV), "speed"),
+    (lambda: solve.speed_to_reach(target=TARGET, angle="90 deg", body=BALL, environment=ENV), "angle"),
+    (lambda: solve.speed_to_reach(target=TARGET, angle="10", body=BALL, environment=ENV), "angle"),
+    (lambda: solve.speed_to_reach(target=("-1 m", "0 m"), angle="10 deg", body=BALL, environment=ENV), "target.x"),
+    (lambda: solve.min_speed_to_reach(target=("0 m", "1 m"), body=BALL, environment=ENV), "target.x"),
+    (lambda: solve.min_speed_to_reach(target=("10 m", "1 m"), body=BALL, environment=ENV, height="nan m"), "height"),
+    (lambda: solve.aim_point(target=TARGET, speed="30 m/s", body=BALL, environment=ENV, height="2.5 kg"), "height"),
+    (lambda: solve.zero(distance="100 m", speed="100 m/s", body=BALL, environment=ENV, sight_height="5 s"), "sight_height"),
     (lambda: solve.angles_through(target=TARGET, speed="30 m/s", body="tennis-ball", environment=ENV), "body"),
     (lambda: solve.angles_through(target=TARGET, speed="30 m/s", body=BALL, environment="isa"), "environment"),
 ])
@@ -102,9 +102,9 @@ HARD = dict(target=("20 m", "1 m"), speed="15.81 m/s")  # just above the min spe
 @pytest.mark.parametrize("call", [
     pytest.param(lambda n: _angles(**HARD, max_evaluations=n), id="angles-near-edge-of-reach"),
     pytest.param(lambda n: _angles(**HARD, branch="lofted", max_evaluations=n), id="lofted"),
-    pytest.param(lambda n: solve.min_speed_to_reach(TARGET, BALL, ENV, height="2.5 m",
+    pytest.param(lambda n: solve.min_speed_to_reach(target=TARGET, body=BALL, environment=ENV, height="2.5 m",
                                                     max_evaluations=n), id="min-speed"),
-    pytest.param(lambda n: solve.angle_of_max_range("30 m/s", BALL, ENV, max_evaluations=n),
+    pytest.param(lambda n: solve.angle_of_max_range(speed="30 m/s", body=BALL, environment=ENV, max_evaluations=n),
                  id="max-range"),
 ])
 def test_a_tiny_evaluation_budget_raises_no_solution_and_never_hangs(call):
@@ -117,17 +117,17 @@ def test_a_tiny_evaluation_budget_raises_no_solution_and_never_hangs(call):
     call(400)  # the default budget is enough for the same problem
 
 
-def test_a_tolerance_tighter_than_the_integrator_raises_and_names_rtol():
-    # 1e-17 m is below the round-off of a height of ~1 m (2e-16 m): no flight meets it
-    start = time.perf_counter()
-    with pytest.raises(bl.NoSolutionError) as info:
-        _angles(tolerance="1e-17 m")
-    assert time.perf_counter() - start < 5.0
-    message = str(info.value)
-    assert "rtol" in message and "tolerance=1e-17 m" in message
-    best = info.value.best
-    assert best["miss_m"] > 1e-17
-    assert math.isfinite(best["angle_rad"])
+def test_a_tolerance_tighter_than_the_integrator_returns_flagged_answers():
+    # 1e-17 m is below the round-off of a height of ~1 m (2e-16 m): no flight meets it.
+    # Both branches come back (not discarded), flagged, with their true miss
+    # (tests/solve/test_solve_honesty.py checks that miss against rtol 1e-13 flights).
+    found = _angles(tolerance="1e-17 m")
+    assert len(found) == 2
+    for s, ref in zip(found, _angles()):
+        assert not s.meets_tolerance
+        assert s.miss.m_as("m") > 1e-17
+        assert math.isfinite(s.miss_error.m_as("m"))
+        assert abs(s.angle.m_as("rad") - ref.angle.m_as("rad")) < 1e-6
 
 
 def test_table_drag_lofted_shot_meets_a_nanometre():
@@ -139,10 +139,21 @@ def test_table_drag_lofted_shot_meets_a_nanometre():
     (answer,) = solve.angles_through(target=("12.25 m", "0.91 m"), speed="30 m/s", body=body,
                                      environment=ENV, height="2.5 m", tolerance="1e-9 m",
                                      branch="lofted", rtol=1e-12)
-    assert answer.angle.m_as("deg") > 80.0
+    assert answer.angle.m_as("deg") > 80.0 and answer.meets_tolerance
     traj = bl.fly(bl.Launch(speed="30 m/s", angle=answer.angle, height="2.5 m"), body, ENV,
                   until=[bl.CrossesPlane(x="12.25 m")], rtol=1e-13, atol=1e-13)
     assert abs(traj.si.y[-1][1] - 0.91) <= 1e-9
+
+
+def test_a_nanometre_beyond_the_default_rtol_is_flagged_not_claimed():
+    """The same lofted shot at the default rtol 1e-10: its 6 s flight is accurate to
+    about 2e-8 m there, so asking for 1 nm returns the angle flagged (meets_tolerance
+    False) with its verified miss above 1 nm, rather than an angle that claims to meet it."""
+    (s,) = solve.angles_through(target=("12.25 m", "0.91 m"), speed="30 m/s",
+                                body=bl.presets.get("seed-rigid-body"), environment=ENV,
+                                height="2.5 m", tolerance="1e-9 m", branch="lofted")
+    assert not s.meets_tolerance
+    assert s.miss.m_as("m") + s.miss_error.m_as("m") > 1e-9
 
 
 def test_unreachable_is_no_solution_not_input_error():

@@ -493,8 +493,11 @@ def _show_solutions(title: str, solutions, json_out: bool, extra: dict | None = 
         d = s.as_si_dict()
         table.add_row(f"{d['angle_deg']:.6f}", f"{d['angle_rad']:.8f}", f"{d['flight_time_s']:.6f}",
                       f"{d['impact_speed_mps']:.4f}", f"{d['impact_angle_deg']:.4f}",
-                      f"{d['miss_m']:.2e}")
+                      f"{d['miss_m']:.2e}" + ("" if d["meets_tolerance"] else " *"))
     console.print(table)
+    if not all(s.meets_tolerance for s in solutions):
+        console.print("  * not within the tolerance: the closest this branch gets (the miss "
+                      "is verified); tighten rtol/atol or loosen --tolerance")
     for k, v in (extra or {}).items():
         console.print(f"  {k} = {_fmt(v)}")
 
@@ -541,7 +544,8 @@ def solve_clear(speed: str = typer.Option(..., "--speed"),
 
     body = _body(preset, mass, diameter, drag, vacuum, bc, form_factor)
     env = _environment(gravity, vacuum, latitude, bearing)
-    low, high = solve.clearing_angles(obstacle[0], obstacle[1], speed, body, env, height=height,
+    low, high = solve.clearing_angles(obstacle_x=obstacle[0], obstacle_height=obstacle[1],
+                                      speed=speed, body=body, environment=env, height=height,
                                       margin=margin, ball_radius=ball_radius,
                                       spin=_solve_spin(preset, spin, spin_axis))
     _show_solutions(f"clearing {obstacle[1]} at {obstacle[0]} at {speed}", (low, high), json_out,
@@ -564,7 +568,8 @@ def solve_max_range(speed: str = typer.Option(..., "--speed"),
     from .. import solve
 
     body = _body(preset, mass, diameter, drag, vacuum, bc, form_factor)
-    best = solve.angle_of_max_range(speed, body, _environment(gravity, vacuum, latitude, bearing),
+    best = solve.angle_of_max_range(
+        speed=speed, body=body, environment=_environment(gravity, vacuum, latitude, bearing),
                                     height=height, landing_height=landing_height,
                                     spin=_solve_spin(preset, spin, spin_axis))
     data = best.as_si_dict()
@@ -588,7 +593,8 @@ def solve_min_speed(target: tuple[str, str] = typer.Option(..., "--target"),
     from .. import solve
 
     body = _body(preset, mass, diameter, drag, vacuum, bc, form_factor)
-    best = solve.min_speed_to_reach(target, body, _environment(gravity, vacuum, latitude, bearing),
+    best = solve.min_speed_to_reach(
+        target=target, body=body, environment=_environment(gravity, vacuum, latitude, bearing),
                                     height=height, spin=_solve_spin(preset, spin, spin_axis))
     data = best.as_si_dict()
     if json_out:
