@@ -12,6 +12,10 @@
    (Plotly.react resolved; the page's own performance marks `change-<n>` ->
    `drawn-<n>`) and (b) the next animation frame after it (the pixels on screen).
    The range curve and the 3-D view follow when the slider rests (250 ms), as for a user.
+   Each change is also split into its parts (page marks `request-`, `fetched-`,
+   `path-`, Resource Timing and the server's Server-Timing header): building the
+   request, network, server compute and JSON encoding, download, JSON parsing, the
+   trajectory plot's Plotly.react, the readouts; and the response's size.
 3. The API alone: POST /api/simulate (the page's request: tennis serve with drag, 161
    path points, vacuum twin) from 1 and from 16 concurrent clients (httpx, asyncio)
    for a bounded time each; requests/s and the latency p50/p99.  Client and server
@@ -101,21 +105,39 @@ def free_port() -> int:
 SLIDER_LOOP = """async (n) => {
   const el = document.getElementById('speed');
   const drawn = [], frame = [], fetched = [];
+  const parts = {before_request: [], network: [], server_compute: [], server_encode: [],
+                 download: [], parse: [], path_plot: [], readouts: [], response_bytes: []};
+  const mark = (name, seq) => { const e = performance.getEntriesByName(`${name}-${seq}`); return e.length ? e[0].startTime : null; };
   for (let i = 0; i < n; i++) {
     const v = 20 + (i * 7919 % 2000) / 100;       // 20 to 40 m/s, no value twice in a row
     const done = new Promise((resolve) => { lab.onDrawn = resolve; });
+    performance.clearResourceTimings();
     const t0 = performance.now();
     el.value = v;
     el.dispatchEvent(new Event('input', {bubbles: true}));
     const seq = await done;
     const m = performance.getEntriesByName(`slider-${seq}`)[0];
     drawn.push(m.duration);
-    fetched.push(performance.getEntriesByName(`fetched-${seq}`)[0].startTime - m.startTime);
+    const tf = mark('fetched', seq), tp = mark('path', seq), tq = mark('request', seq);
+    fetched.push(tf - m.startTime);
+    const r = performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/api/simulate')).pop();
+    if (r && tq !== null && tp !== null) {   // where the time of this change went
+      const timing = Object.fromEntries((r.serverTiming || []).map((t) => [t.name, t.duration]));
+      parts.before_request.push(tq - m.startTime);
+      parts.server_compute.push(timing.compute ?? NaN);
+      parts.server_encode.push(timing.encode ?? NaN);
+      parts.network.push(r.responseStart - r.startTime - (timing.compute ?? 0) - (timing.encode ?? 0));
+      parts.download.push(r.responseEnd - r.responseStart);
+      parts.parse.push(tf - r.responseEnd);
+      parts.path_plot.push(tp - tf);
+      parts.readouts.push(m.startTime + m.duration - tp);
+      parts.response_bytes.push(r.encodedBodySize || r.transferSize);
+    }
     await new Promise((r) => requestAnimationFrame(() => r()));
     frame.push(performance.now() - t0);
   }
   lab.onDrawn = null;
-  return {drawn, frame, fetched};
+  return {drawn, frame, fetched, parts};
 }"""
 
 
@@ -126,7 +148,8 @@ def browser_bench(url: str, changes: int) -> dict:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.goto(url + "/?scene=serve")
-        page.wait_for_function("window.lab && lab.ready && lab.pending === 0", timeout=60_000)
+        page.wait_for_function("window.lab && lab.ready && lab.pending === 0 && !lab.curveWaiting",
+                               timeout=60_000)
         page.evaluate(SLIDER_LOOP, 10)  # warm-up: not counted
         out = page.evaluate(SLIDER_LOOP, changes)
         drag_on = page.evaluate("lab.state.drag")
@@ -136,7 +159,12 @@ def browser_bench(url: str, changes: int) -> dict:
         v = out[key]
         rows[key] = {"n": len(v), "median_ms": statistics.median(v), "p95_ms": percentile(v, 95),
                      "max_ms": max(v)}
-    return {"changes": changes, "drag_on": drag_on, **rows}
+    profile = {}
+    for key, v in out["parts"].items():
+        v = [x for x in v if x is not None and x == x]
+        if v:
+            profile[key] = {"n": len(v), "median": statistics.median(v), "p95": percentile(v, 95)}
+    return {"changes": changes, "drag_on": drag_on, **rows, "profile": profile}
 
 
 async def _clients(url: str, concurrency: int, seconds: float) -> dict:
@@ -175,6 +203,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--changes", type=int, default=240)
     ap.add_argument("--seconds", type=float, default=4.0)
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    ap.add_argument("--no-api", action="store_true", help="the browser part only (profiling)")
     args = ap.parse_args(argv)
     results: dict = {"machine": {"cores": os.cpu_count(), "platform": platform.platform(),
                                  "python": platform.python_version(),
@@ -196,7 +225,8 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 results["slider"] = None
                 print(f"no chromium at {CHROMIUM}: the slider benchmark is skipped", file=sys.stderr)
-            results["api"] = [asyncio.run(_clients(url, c, args.seconds)) for c in (1, 16)]
+            results["api"] = [] if args.no_api else [asyncio.run(_clients(url, c, args.seconds))
+                                                     for c in (1, 16)]
         finally:
             proc.terminate()
             proc.wait(10)
@@ -217,6 +247,14 @@ def main(argv: list[str] | None = None) -> int:
                   f"{s['drawn']['p95_ms']:.1f} ms | {s['drawn']['max_ms']:.1f} ms |",
                   f"| the next animation frame | {s['frame']['median_ms']:.1f} ms | "
                   f"{s['frame']['p95_ms']:.1f} ms | {s['frame']['max_ms']:.1f} ms |", ""]
+        if s.get("profile"):
+            lines += ["Where a change's time goes (performance marks, Resource Timing, the "
+                      "server's Server-Timing header):", "", "| part | median | p95 |", "|---|---|---|"]
+            for key, row in s["profile"].items():
+                unit = "bytes" if key.endswith("bytes") else "ms"
+                lines.append(f"| {key.replace('_', ' ')} | {row['median']:.1f} {unit} | "
+                             f"{row['p95']:.1f} {unit} |")
+            lines.append("")
     lines += ["API alone, POST /api/simulate (serve with drag, 161 points, vacuum twin), loopback:", "",
               "| clients | requests | requests/s | p50 | p99 |", "|---|---|---|---|---|"]
     for row in results["api"]:

@@ -53,6 +53,13 @@ def changed(page, action) -> None:
     page.wait_for_function(f"lab.redraws > {before} && {IDLE}", timeout=30_000)
 
 
+def setup_of(url: str) -> list[tuple[str, str]]:
+    """The set-up keys of a page address (without its pinned flights)."""
+    from urllib.parse import parse_qsl, urlsplit
+
+    return [(k, v) for k, v in parse_qsl(urlsplit(url).query, keep_blank_values=True) if k != "pin"]
+
+
 def value(page, readout: str) -> float:
     return float(page.locator(f"#{readout}").get_attribute("data-value"))
 
@@ -182,7 +189,7 @@ def test_exported_toml_runs_to_the_same_numbers_and_imports_back(lab, tmp_path):
     changed(lab, lambda: lab.set_input_files("#import", str(path)))
     assert lab.locator("#status").inner_text().startswith("Imported lab-serve")
     assert value(lab, "r-range") == shown["r-range"]
-    assert lab.url == url
+    assert setup_of(lab.url) == setup_of(url)  # the set-up; the pins are the page's own
 
 
 def test_the_url_reproduces_the_set_up(lab):
@@ -325,7 +332,7 @@ def test_target_scene_screenshot(lab, artifacts):
 def test_api_docs_render_from_local_files(lab, live_server):
     lab.goto(f"{live_server.url}/docs")
     lab.wait_for_selector(".opblock", timeout=30_000)
-    assert lab.locator(".opblock").count() == 14  # every operation, as Swagger UI lists them
+    assert lab.locator(".opblock").count() == 15  # every operation, as Swagger UI lists them
     assert "/api/simulate" in lab.locator(".swagger-ui").inner_text()
 
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 import asyncio
 import importlib.metadata
 import os
+import time
 from concurrent.futures import ThreadPoolExecutor
 from functools import lru_cache, partial
 from pathlib import Path
@@ -289,9 +290,16 @@ def create_app(*, tables_dir: str | Path | None = None, limits: Limits | None = 
         """Fly the scenario: the `ballistica run --json` object (`run`), a sampled path of
         `points` evenly spaced times (at most `max_points`), the Reynolds number and Cd
         along it, and with `vacuum_twin` the same launch in a vacuum."""
+        start = time.perf_counter()
         out = await fly(located, ["body", "scenario"], lab.simulate, request.scenario,
-                            request.points, request.vacuum_twin)
-        return JSONResponse(out)
+                        request.points, request.vacuum_twin)
+        computed = time.perf_counter()
+        response = JSONResponse(out)
+        encoded = time.perf_counter()
+        # for the page's profile (benchmarks/app.py): the flight on its thread, the JSON
+        response.headers["server-timing"] = (f"compute;dur={(computed - start) * 1e3:.2f}, "
+                                             f"encode;dur={(encoded - computed) * 1e3:.2f}")
+        return response
 
     @app.post("/api/solve", responses={200: {"model": m.SolveOut}, **errors}, tags=["flight"])
     async def solve(request: m.SolveIn) -> JSONResponse:
@@ -314,6 +322,12 @@ def create_app(*, tables_dir: str | Path | None = None, limits: Limits | None = 
     async def presets() -> JSONResponse:
         """The preset bodies with their numbers and sources."""
         return JSONResponse(await compute(lab.presets))
+
+    @app.get("/api/spin-presets", responses={200: {"model": list[m.SpinPresetOut]}},
+             tags=["data"])
+    async def spin_presets() -> JSONResponse:
+        """The named launch spins (rate and axis) with their sources."""
+        return JSONResponse(await compute(lab.spin_presets))
 
     @app.get("/api/tables", responses={200: {"model": list[m.TableOut]}}, tags=["data"])
     async def tables() -> JSONResponse:

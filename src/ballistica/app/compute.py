@@ -277,12 +277,22 @@ class Lab:
                              "cd_min": np.min(cd), "cd_max": np.max(cd),
                              "mach_max": np.max(cols["mach"])})
             aero.update(reynolds=_floats(re_), cd=_floats(cd))
+        spin = None
+        if traj.spins:  # launched spinning: the spin rate, S and C_L along the path
+            rate = cols["spin_rate_rad_s"] * (60.0 / (2.0 * math.pi))
+            s_, cl = cols["spin_factor"], cols["lift_coefficient"]
+            spin = jsonable({"rate_launch_rpm": rate[0], "rate_end_rpm": rate[-1],
+                             "spin_factor_min": np.min(s_), "spin_factor_max": np.max(s_),
+                             "cl_min": np.min(cl), "cl_max": np.max(cl),
+                             "lateral_m": float(cols["z_m"][-1])})
+            spin.update(rate_rpm=_floats(rate), spin_factor=_floats(s_), cl=_floats(cl))
         return {
             "run": result.to_json(),
             "path": {key: _floats(cols[col]) for key, col in (
                 ("t_s", "t_s"), ("x_m", "x_m"), ("y_m", "y_m"), ("z_m", "z_m"),
                 ("speed_mps", "speed_mps"))},
             "aero": aero,
+            "spin": spin,
             "warnings": caught,
         }
 
@@ -324,7 +334,10 @@ class Lab:
         body = None
         if sc.body is not None:
             body = {"name": sc.body.name, "mass_kg": _si(sc.body.mass, "kg"),
-                    "diameter_m": _si(sc.body.diameter, "m"), "drag": sc.body.drag.describe()}
+                    "diameter_m": _si(sc.body.diameter, "m"), "drag": sc.body.drag.describe(),
+                    "lift": sc.body.lift.describe(), "spin_drag": sc.body.spin_drag.describe(),
+                    "spin_decay": sc.body.spin_decay.describe()}
+        spin = launch_spin(sc.launch.spin)
         air = sc.environment.air
         air_si = None if air is None else air.to_si()
         air_out = None if air is None else {
@@ -343,7 +356,7 @@ class Lab:
         return {"speed_mps": launch.speed, "angle_deg": math.degrees(launch.angle),
                 "azimuth_deg": math.degrees(launch.azimuth), "position_m": position,
                 "gravity_mps2": sc.environment.to_si().gravity, "body": body,
-                "air": air_out, "scene": scene,
+                "spin": spin, "air": air_out, "scene": scene,
                 "stops": [e.describe() for e in sc.stops]}
 
     # -------------------------------------------------------------------- range curve
@@ -428,6 +441,8 @@ class Lab:
                 options[key] = sc.solver[key]
         common = {"speed": bl.Q_(launch.speed, "m/s"), "body": body,
                   "environment": sc.environment, "height": bl.Q_(launch.y0, "m")}
+        if sc.launch.spin is not None:  # every flight of the search launches with it
+            common["spin"] = sc.launch.spin
         out: dict[str, Any] = {"problem": problem, "status": "solved"}
         try:
             with warnings.catch_warnings():
@@ -461,7 +476,8 @@ class Lab:
             return {"problem": problem, "status": "no_solution", "message": str(exc),
                     "best": jsonable(exc.best)}
         except bl.InputError as exc:
-            raise DocumentError(exc.field, f"got {exc.value!r}; allowed: {exc.allowed}") from None
+            field = f"launch.{exc.field}" if exc.field.startswith("spin") else exc.field
+            raise DocumentError(field, f"got {exc.value!r}; allowed: {exc.allowed}") from None
         except bl.IntegrationLimitError as exc:
             raise LimitError("max_steps", f"compute limit: {exc}") from None
         out["angle_rad"] = math.radians(out["angle_deg"])
@@ -582,14 +598,29 @@ class Lab:
     # ----------------------------------------------------------------------- presets
     @staticmethod
     def presets() -> list[dict[str, Any]]:
+        """The preset bodies: size, drag, lift and the spin each launches with, and the
+        scenario-document values of their lift and spin decay (``lift_document``,
+        ``spin_decay_document``), so that a page can keep them with another drag model."""
         out = []
         for name in bl.presets.names():
             body = bl.presets.get(name)
             info = bl.presets.PRESETS[name]
             out.append({"name": name, "description": info.description, "source": info.source,
                         "mass_kg": _si(body.mass, "kg"), "diameter_m": _si(body.diameter, "m"),
-                        "drag": body.drag.describe()})
+                        "drag": body.drag.describe(), "lift": body.lift.describe(),
+                        "lift_document": lift_document(body.lift),
+                        "spin_decay": body.spin_decay.describe(),
+                        "spin_decay_document": spin_decay_document(body.spin_decay),
+                        "spin_drag": body.spin_drag.describe(),
+                        "spin": launch_spin(bl.presets.spin_for(name)),
+                        "spin_source": info.spin_source or None})
         return out
+
+    @staticmethod
+    def spin_presets() -> list[dict[str, Any]]:
+        """The named launch spins (:data:`ballistica.presets.SPIN_PRESETS`)."""
+        return [{"name": p.name, "description": p.description, "source": p.source,
+                 **launch_spin(p.build())} for p in bl.presets.SPIN_PRESETS.values()]
 
     @staticmethod
     def builtin_scenarios() -> list[dict[str, Any]]:
@@ -599,6 +630,44 @@ class Lab:
             out.append({"name": name, "description": sc.description,
                         "document": jsonable(sc.document), "toml": scen.dumps(sc)})
         return out
+
+
+def launch_spin(spin: Any) -> dict[str, Any] | None:
+    """A launch spin as JSON: rate (rpm and rad/s) and axis (a name in
+    :data:`ballistica.SPIN_AXES` or a unit vector [x, y, z] in the launch frame)."""
+    if spin is None:
+        return None
+    axis = spin.axis
+    return {"rate_rpm": spin.rpm, "rate_rad_s": spin.rate,
+            "axis": axis if isinstance(axis, str) else [float(c) for c in axis],
+            "describe": spin.describe()}
+
+
+def lift_document(model: Any) -> str | None:
+    """The ``body.lift`` value of a scenario document that builds ``model`` (a name:
+    "none", "nathan", "stepanek" or a packaged C_L(S) table), or None when no name does."""
+    from ballistica import spin as spin_models
+    from ballistica.io import tables as io_tables
+
+    if isinstance(model, spin_models.NoLift):
+        return "none"
+    if isinstance(model, spin_models.NathanLift):
+        return "nathan"
+    if isinstance(model, spin_models.StepanekLift):
+        return "stepanek"
+    if isinstance(model, spin_models.LiftTable) and model.name in io_tables.packaged_lift_table_names() \
+            and model == spin_models.lift_table(model.name):
+        return model.name
+    return None
+
+
+def spin_decay_document(decay: Any) -> dict[str, str] | None:
+    """The ``body.spin_decay`` table that builds ``decay`` (None for no decay)."""
+    if decay.kind == "exponential":
+        return {"time_constant": f"{decay.parameter!r} s"}
+    if decay.kind == "torque":
+        return {"torque": f"{decay.parameter!r} 1/m"}
+    return None
 
 
 def _first(sc: scen.Scenario, kind: type, what: str) -> Any:

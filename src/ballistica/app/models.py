@@ -191,10 +191,27 @@ class AeroOut(BaseModel):
     cd: list[Num]
 
 
+class SpinAlongOut(BaseModel):
+    """A spinning flight: the spin rate, the spin factor S = r |omega| / |v_rel| and the
+    lift coefficient C_L(S) along the sampled path (C_L is 0 without a lift model or air)."""
+
+    rate_launch_rpm: Num
+    rate_end_rpm: Num
+    spin_factor_min: Num
+    spin_factor_max: Num
+    cl_min: Num
+    cl_max: Num
+    lateral_m: Num
+    rate_rpm: list[Num]
+    spin_factor: list[Num]
+    cl: list[Num]
+
+
 class FlightOut(BaseModel):
     run: RunOut
     path: PathOut
     aero: AeroOut | None
+    spin: SpinAlongOut | None = None
     warnings: list[str]
 
 
@@ -202,6 +219,7 @@ class SetupOut(_Out):
     speed_mps: Num
     angle_deg: Num
     azimuth_deg: Num
+    spin: LaunchSpinOut | None = None
     position_m: list[Num]
     gravity_mps2: Num
     body: dict[str, Any] | None
@@ -233,6 +251,13 @@ class RangeCurveOut(BaseModel):
     speed_mps: Num
 
 
+class LaunchSpinOut(BaseModel):
+    rate_rpm: float
+    rate_rad_s: float
+    axis: str | list[float]
+    describe: str
+
+
 class PresetOut(BaseModel):
     name: str
     description: str
@@ -240,6 +265,20 @@ class PresetOut(BaseModel):
     mass_kg: float
     diameter_m: float
     drag: str
+    lift: str
+    lift_document: str | None
+    spin_decay: str
+    spin_decay_document: dict[str, str] | None
+    spin_drag: str
+    spin: LaunchSpinOut | None = Field(description="the spin this preset launches with "
+                                                   "when a scenario gives no launch.spin")
+    spin_source: str | None
+
+
+class SpinPresetOut(LaunchSpinOut):
+    name: str
+    description: str
+    source: str
 
 
 class TableOut(BaseModel):

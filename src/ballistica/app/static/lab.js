@@ -9,9 +9,13 @@ const SCENES = {
   serve:  {h: 2.5, v: 30, theta: 0, psi: 0, preset: "tennis-ball", drag: true, g: 9.81, d: 12.25, hnet: 0.91},
   target: {h: 0, v: 100, theta: 2.8149, psi: 0, preset: "air-rifle-pellet", drag: true, g: 9.81, d: 100, r: 0.04},
 };
-const DEFAULTS = {scene: "serve", model: "preset", cd: 0.5, alt: 0, dT: 0, mass: 57, diam: 67, table: ""};
-const URL_KEYS = ["scene", "h", "v", "theta", "psi", "drag", "preset", "model", "cd", "table", "alt", "dT",
-                  "g", "d", "hnet", "r", "mass", "diam"];
+const DEFAULTS = {scene: "serve", model: "preset", cd: 0.5, alt: 0, dT: 0, mass: 57, diam: 67, table: "",
+                  axis: "backspin"};
+const URL_KEYS = ["scene", "h", "v", "theta", "psi", "spin", "axis", "drag", "preset", "model", "lift", "cd",
+                  "table", "alt", "dT", "g", "d", "hnet", "r", "mass", "diam"];
+const TEXT_KEYS = ["preset", "model", "table", "axis", "lift"];
+const AXES = ["backspin", "topspin", "sidespin-right", "sidespin-left", "gyro"];
+const LIFTS = ["none", "stepanek", "nathan", "golf-ball"];
 const MODELS = [["preset", "the object's own"], ["constant", "constant C_D"], ["rough-sphere", "rough sphere C_D(Re) (seed)"],
                 ["smooth-sphere", "smooth sphere C_D(Re)"], ["morrison", "Morrison smooth-sphere correlation"],
                 ["g1", "G1 standard C_D(Mach)"], ["g7", "G7 standard C_D(Mach)"]];
@@ -19,7 +23,7 @@ const MAX_PINS = 4;
 const PIN_DASH = ["dash", "dashdot", "longdash", "dot"];
 const PIN_COLOR = ["#7a7a7a", "#b35c00", "#6a3d9a", "#1b7837"];
 
-const lab = window.lab = {state: null, last: null, curve: null, pins: [], presets: [], tables: [],
+const lab = window.lab = {state: null, last: null, curve: null, pins: [], presets: [], spinPresets: [], tables: [],
                           redraws: 0, frames: 0, pending: 0, seq: 0, errors: 0, curveKey: null};
 const $ = (id) => document.getElementById(id);
 
@@ -51,42 +55,80 @@ function setOut(id, text, value) {
 }
 
 // ------------------------------------------------------------------ state <-> URL
-function stateFromUrl() {
-  const q = new URLSearchParams(location.search);
+// The URL holds the set-up (URL_KEYS) and the pinned flights: each `pin` parameter is
+// one pinned set-up in the same key=value form (only its keys that differ from its
+// scene's defaults), at most MAX_PINS; `pin=` alone says "nothing pinned".
+const presetOf = (name) => lab.presets.find((p) => p.name === name);
+function ownSpin(preset) {
+  // the spin a preset body launches with when a scenario gives none (the library's rule)
+  const p = presetOf(preset);
+  if (p && p.spin && typeof p.spin.axis === "string") return {spin: p.spin.rate_rpm, axis: p.spin.axis};
+  return {spin: 0, axis: "backspin"};
+}
+const ownLift = (preset) => (presetOf(preset) && presetOf(preset).lift_document) || "none";
+function stateFromQuery(q) {
   const scene = SCENES[q.get("scene")] ? q.get("scene") : DEFAULTS.scene;
   const s = {...DEFAULTS, ...SCENES[scene], scene};
+  if (q.has("preset")) s.preset = q.get("preset");
+  Object.assign(s, ownSpin(s.preset), {lift: ownLift(s.preset)});
   for (const k of URL_KEYS) {
     if (!q.has(k) || k === "scene") continue;
     const raw = q.get(k);
-    if (["preset", "model", "table"].includes(k)) s[k] = raw;
+    if (TEXT_KEYS.includes(k)) s[k] = raw;
     else if (k === "drag") s.drag = raw === "1" || raw === "true";
     else if (raw !== "" && isFinite(Number(raw))) s[k] = Number(raw);
   }
+  if (!AXES.includes(s.axis)) s.axis = "backspin";
   return s;
 }
-function urlOf(s) {
+function stateFromUrl() {
+  return stateFromQuery(new URLSearchParams(location.search));
+}
+function queryOf(s, onlyChanged = false) {
   const q = new URLSearchParams();
+  const base = stateFromQuery(new URLSearchParams({scene: s.scene, preset: s.preset}));
   for (const k of URL_KEYS) {
     if (s[k] === undefined || s[k] === "") continue;
+    if (onlyChanged && k !== "scene" && s[k] === base[k]) continue;
     q.set(k, k === "drag" ? (s.drag ? "1" : "0") : String(s[k]));
   }
+  return q;
+}
+function pinCode(pinned) {
+  const q = queryOf(pinned.state, true);
+  if (pinned.reference) q.set("ref", "1");
+  return q.toString();
+}
+function urlOf(s) {
+  const q = queryOf(s);
+  if (lab.pins.length) for (const p of lab.pins) q.append("pin", pinCode(p));
+  else if (lab.ready) q.set("pin", "");
   return `${location.pathname}?${q.toString()}`;
+}
+function syncUrl() {
+  history.replaceState(null, "", urlOf(lab.state));
 }
 
 // ------------------------------------------------------------------ scenario document
+const wholePreset = (s) => s.preset !== "custom" && s.model === "preset" && !!presetOf(s.preset);
 function bodyDoc(s) {
+  // a preset body as it is, or its mass and size with another drag model: then its lift
+  // model is the lift select's (the preset's own to start with) and its spin decay is
+  // kept; a preset's spin-dependent C_D belongs to its own drag model and goes with it
   let base;
   if (s.preset === "custom") base = {mass: `${s.mass} g`, diameter: `${s.diam} mm`};
   else if (s.model === "preset") return {preset: s.preset};
   else {
-    const p = lab.presets.find((x) => x.name === s.preset);
+    const p = presetOf(s.preset);
     if (!p) return {preset: s.preset};
     base = {mass: `${p.mass_kg} kg`, diameter: `${p.diameter_m} m`};
+    if (p.spin_decay_document) base.spin_decay = {...p.spin_decay_document};
   }
   if (s.model === "constant") base.drag = s.cd;
   else if (s.model.startsWith("upload-")) base.drag = {table: s.model};
   else if (s.model === "preset") base.drag = s.cd;   // a custom body: its constant C_D
   else base.drag = s.model;
+  base.lift = LIFTS.includes(s.lift) ? s.lift : "none";
   return base;
 }
 function scenarioDoc(s, name) {
@@ -102,6 +144,10 @@ function scenarioDoc(s, name) {
     record: [{apex: {}}],
     scene: [],
   };
+  if (s.spin > 0) {   // the scenario file's spin: a rate about a named axis
+    doc.parameters.spin_rate = `${s.spin} rpm`;
+    doc.launch.spin = {rate: "spin_rate", axis: s.axis};
+  } else doc.launch.spin = "none";
   if (s.scene === "serve") {
     doc.parameters.d = `${s.d} m`;
     doc.parameters.h_net = `${s.hnet} m`;
@@ -130,7 +176,8 @@ async function api(path, body) {
 }
 
 // ------------------------------------------------------------------ controls
-const SLIDERS = {height: "h", speed: "v", angle: "theta", azimuth: "psi", altitude: "alt", tempoff: "dT", gravity: "g"};
+const SLIDERS = {height: "h", speed: "v", angle: "theta", azimuth: "psi", spin: "spin", altitude: "alt", tempoff: "dT",
+                 gravity: "g"};
 const NUMBERS = {dist: "d", hnet: "hnet", rtarget: "r", cd: "cd", mass: "mass", diameter: "diam"};
 
 function showState(s) {
@@ -146,6 +193,16 @@ function showState(s) {
   fillSelect("model", models, s.model);
   $("cd-box").hidden = s.model !== "constant";
   $("custom-body").hidden = s.preset !== "custom";
+  $("axis").value = s.axis;
+  $("lift").value = s.lift;
+  $("lift-box").hidden = wholePreset(s);
+  fillSelect("spin-preset", [["", "choose one"], ...lab.spinPresets.map((p) => [p.name, `${p.name}: ${p.description}`])], "");
+  const p = presetOf(s.preset);
+  const lift = wholePreset(s) ? p.lift : {none: "no lift model", stepanek: "Stepanek's tennis-ball fit",
+                                           nathan: "Nathan's baseball fit", "golf-ball": "the golf-ball C_L(S) table"}[s.lift];
+  const noLift = wholePreset(s) ? p.lift_document === "none" : s.lift === "none";
+  $("spin-hint").textContent = noLift ? `This body has no lift model (${lift}): spin changes nothing. ` +
+    "Choose another drag model or a custom body to pick one." : `Magnus force from ${lift}.`;
   for (const el of document.querySelectorAll("[data-scene]")) {
     el.hidden = !el.dataset.scene.split(" ").includes(s.scene);
   }
@@ -179,10 +236,22 @@ function bindControls() {
     $(id).addEventListener("change", () => { const v = Number($(id).value); if (isFinite(v) && $(id).value !== "") change(key, v); });
   }
   $("drag").addEventListener("change", () => change("drag", $("drag").checked));
+  $("axis").addEventListener("change", () => change("axis", $("axis").value));
+  $("lift").addEventListener("change", () => { change("lift", $("lift").value); showState(lab.state); });
+  $("spin-preset").addEventListener("change", () => {
+    const p = lab.spinPresets.find((x) => x.name === $("spin-preset").value);
+    if (!p) return;
+    lab.state = {...lab.state, spin: p.rate_rpm, axis: p.axis};
+    showState(lab.state);
+    refresh();
+  });
   $("preset").addEventListener("change", () => {
     const preset = $("preset").value;
-    // a custom body has no drag of its own: start it with a constant C_D
+    // a custom body has no drag of its own: start it with a constant C_D; a preset
+    // launches with its own spin and lift (the library's rule for a preset body)
     if (preset === "custom" && lab.state.model === "preset") lab.state = {...lab.state, model: "constant"};
+    lab.state = {...lab.state, ...(preset === "custom" ? {} : ownSpin(preset)),
+                 lift: preset === "custom" ? lab.state.lift : ownLift(preset)};
     change("preset", preset);
     showState(lab.state);
   });
@@ -190,13 +259,15 @@ function bindControls() {
   $("scene").addEventListener("change", () => {
     const scene = $("scene").value;
     lab.state = {...lab.state, ...SCENES[scene], scene, model: "preset"};
+    lab.state = {...lab.state, ...ownSpin(lab.state.preset), lift: ownLift(lab.state.preset)};
     lab.pins = [];
+    drawPins();
     showState(lab.state);
     refresh({pinAfter: "reference"});
   });
   $("upload").addEventListener("change", uploadTable);
   $("pin").addEventListener("click", () => pin());
-  $("unpin-all").addEventListener("click", () => { lab.pins = []; drawPins(); drawPath(); });
+  $("unpin-all").addEventListener("click", () => { lab.pins = []; drawPins(); drawPath(); syncUrl(); });
   $("export").addEventListener("click", exportToml);
   $("import").addEventListener("change", importToml);
   $("copy-link").addEventListener("click", async () => {
@@ -236,17 +307,19 @@ function say(id, text, kind) {
 async function refresh(options = {}) {
   const seq = ++lab.seq;
   const s = lab.state;
-  history.replaceState(null, "", urlOf(s));
   performance.mark(`change-${seq}`);
+  history.replaceState(null, "", urlOf(s));
   lab.pending++;
   const doc = scenarioDoc(s);
   try {
+    performance.mark(`request-${seq}`);
     const data = await api("/api/simulate", {scenario: doc, points: 161, vacuum_twin: !!s.drag});
     if (seq !== lab.seq) return;   // a newer change is on its way
     performance.mark(`fetched-${seq}`);
     lab.last = data;
     lab.doc = doc;
     await drawPath();
+    performance.mark(`path-${seq}`);
     showReadouts(data);
     lab.redraws++;
     performance.mark(`drawn-${seq}`);
@@ -331,6 +404,21 @@ function showReadouts(data) {
     setOut("r-re", "no air", null);
     setOut("r-cd", "no air", null);
   }
+  const spun = data.setup.spin, along = data.spin;
+  if (spun) {
+    const axis = typeof spun.axis === "string" ? spun.axis : `axis [${spun.axis.map((c) => fmt(c)).join(", ")}]`;
+    setOut("r-spin", `${fmt(spun.rate_rpm)} rpm ${axis} at launch, ${fmt(along.rate_end_rpm)} rpm at the end`, spun.rate_rpm);
+    setOut("r-spin-factor", `${fmt(along.spin_factor_min)} to ${fmt(along.spin_factor_max)}`, along.spin_factor_max);
+    const noLift = data.setup.body && data.setup.body.lift === "no lift";
+    setOut("r-cl", noLift ? "0: this body has no lift model" : !data.aero ? "0: no air, no Magnus force"
+                          : `${fmt(along.cl_min)} to ${fmt(along.cl_max)}`, along.cl_max);
+  } else {
+    setOut("r-spin", "no spin", null);
+    setOut("r-spin-factor", "no spin", null);
+    setOut("r-cl", "no spin: no Magnus force", null);
+  }
+  const z = sum.end_position_m[2];
+  setOut("r-lateral", Math.abs(z) < 1e-12 ? "none: straight downrange" : `${length(Math.abs(z))} to the ${z > 0 ? "right" : "left"}`, z);
   const air = data.setup.air;
   setOut("r-air", air ? `${fmt(air.density_kg_m3)} kg/m³, sound ${fmt(air.speed_of_sound_mps)} m/s (${air.describe})` : "vacuum", air ? air.density_kg_m3 : null);
   if (data.warnings.length) say("status", data.warnings.join(" "), "error");
@@ -416,11 +504,15 @@ function drawCd() {
   const d = lab.last;
   if (!d) return;
   const t = theme();
-  const layout = baseLayout("time t (s)", "drag coefficient C_D");
-  $("h-cd").textContent = d.aero ? "Drag coefficient along the flight" : "Drag coefficient along the flight (no air: no drag)";
-  layout.showlegend = false;
+  const layout = baseLayout("time t (s)", "coefficient");
+  const lifts = d.aero && d.spin;
+  $("h-cd").textContent = !d.aero ? "Drag and lift coefficients along the flight (no air: no drag, no lift)"
+    : lifts ? "Drag coefficient C_D and lift coefficient C_L along the flight" : "Drag coefficient C_D along the flight (no spin: no lift)";
+  layout.showlegend = !!lifts;
   const traces = d.aero ? [{name: "C_D", x: d.path.t_s, y: d.aero.cd, mode: "lines", line: {color: t.current, width: 3},
                              customdata: d.aero.reynolds, hovertemplate: "t %{x:.3f} s<br>C_D %{y:.4f}<br>Re %{customdata:.3s}<extra></extra>"}] : [];
+  if (lifts) traces.push({name: "C_L", x: d.path.t_s, y: d.spin.cl, mode: "lines", line: {color: t.net, width: 3, dash: "dash"},
+                          customdata: d.spin.spin_factor, hovertemplate: "t %{x:.3f} s<br>C_L %{y:.4f}<br>S %{customdata:.4f}<extra></extra>"});
   Plotly.react("plot-cd", traces, layout, CONFIG);
 }
 
@@ -524,16 +616,40 @@ function play() {
 }
 
 // ------------------------------------------------------------------ pins
-function pinLabel(s) {
-  return `${s.scene} ${fmt(s.v)} m/s, ${fmt(s.theta)}°, h ${fmt(s.h)} m${s.drag ? "" : ", no air"}`;
+function pinLabel(s, reference) {
+  const text = `${s.scene} ${fmt(s.v)} m/s, ${fmt(s.theta)}°, h ${fmt(s.h)} m${s.spin > 0 ? `, ${fmt(s.spin)} rpm ${s.axis}` : ""}` +
+               `${s.drag ? "" : ", no air"}`;
+  return reference ? `reference (${text})` : text;
 }
 function pin(label) {
+  // a pin keeps its set-up (for the URL) and its sampled path (to draw)
   if (!lab.last) return;
   if (lab.pins.length >= MAX_PINS) { say("status", `At most ${MAX_PINS} pinned flights: unpin one first.`, "error"); return; }
-  lab.pins.push({label: label === "reference" ? `reference (${pinLabel(lab.state)})` : pinLabel(lab.state),
+  const reference = label === "reference";
+  lab.pins.push({label: pinLabel(lab.state, reference), reference, state: {...lab.state},
                  x: lab.last.path.x_m, y: lab.last.path.y_m});
   drawPins();
   drawPath();
+  syncUrl();
+}
+async function restorePins(codes) {
+  // the pins of a link: each set-up flown again by the API (the same numbers as when pinned)
+  const wanted = codes.filter((c) => c !== "").slice(0, MAX_PINS);
+  if (codes.filter((c) => c !== "").length > MAX_PINS) say("status", `The link pins more than ${MAX_PINS} flights: the first ${MAX_PINS} are shown.`, "error");
+  const flown = await Promise.all(wanted.map(async (code) => {
+    const q = new URLSearchParams(code);
+    const state = stateFromQuery(q);
+    try {
+      const data = await api("/api/simulate", {scenario: scenarioDoc(state), points: 161, vacuum_twin: false});
+      const reference = q.get("ref") === "1";
+      return {label: pinLabel(state, reference), reference, state, x: data.path.x_m, y: data.path.y_m};
+    } catch (err) {
+      say("status", `A pinned flight of the link cannot be flown (${err.message}): it is left out.`, "error");
+      return null;
+    }
+  }));
+  lab.pins = flown.filter((p) => p !== null);
+  drawPins();
 }
 function drawPins() {
   const ul = $("pins");
@@ -545,7 +661,7 @@ function drawPins() {
     b.type = "button";
     b.textContent = "Unpin";
     b.setAttribute("aria-label", `Unpin ${p.label}`);
-    b.addEventListener("click", () => { lab.pins.splice(i, 1); drawPins(); drawPath(); });
+    b.addEventListener("click", () => { lab.pins.splice(i, 1); drawPins(); drawPath(); syncUrl(); });
     li.appendChild(b);
     ul.appendChild(li);
   });
@@ -643,6 +759,11 @@ async function importToml() {
     const s = {...lab.state, scene, h: su.position_m[1], v: su.speed_mps, theta: su.angle_deg, psi: su.azimuth_deg,
                g: su.gravity_mps2, drag: su.air !== null, alt: 0, dT: 0};
     if (su.position_m[0] !== 0 || su.position_m[2] !== 0) notes.push(`its launch point (${su.position_m.map((v) => fmt(v)).join(", ")}) m is moved to x = z = 0`);
+    if (su.spin) {
+      s.spin = su.spin.rate_rpm;
+      if (typeof su.spin.axis === "string") s.axis = su.spin.axis;
+      else { s.axis = "backspin"; notes.push(`its spin axis [${su.spin.axis.map((c) => fmt(c)).join(", ")}] becomes backspin (the page offers the named axes)`); }
+    } else s.spin = 0;
     if (net) { s.d = net.x_m; s.hnet = net.height_m; }
     if (tgt) { s.d = tgt.center_m[0]; s.r = tgt.radius_m; }
     const air = doc.environment && doc.environment.air;
@@ -661,6 +782,9 @@ async function importToml() {
       else if (typeof drag === "string") s.model = drag;
       else if (drag && typeof drag === "object") { s.model = drag.table.split("/").pop(); }
       else s.model = "preset";
+      if (typeof body.lift === "string" && LIFTS.includes(body.lift)) s.lift = body.lift;
+      else if (body.lift !== undefined) { s.lift = "none"; notes.push("its lift table becomes none (the page offers the named lift models)"); }
+      else s.lift = "none";
     }
     const labStops = JSON.stringify(scenarioDoc(s).stop);
     if (JSON.stringify(doc.stop || []) !== labStops) notes.push(`its stop conditions (${su.stops.join("; ")}) become the lab's for this scene`);
@@ -682,11 +806,16 @@ async function start() {
   try { const saved = localStorage.getItem("ballistica-theme"); if (saved) dark = saved === "dark"; } catch (e) { /* none */ }
   document.body.classList.toggle("dark", dark);
   $("theme").setAttribute("aria-pressed", String(dark));
-  [lab.presets, lab.tables] = await Promise.all([api("/api/presets"), api("/api/tables")]);
+  [lab.presets, lab.spinPresets, lab.tables] = await Promise.all([api("/api/presets"), api("/api/spin-presets"), api("/api/tables")]);
   lab.state = stateFromUrl();
   showState(lab.state);
   bindControls();
-  await refresh({pinAfter: "reference"});
+  const q = new URLSearchParams(location.search);
+  if (q.has("pin")) {   // a link with its pins (or `pin=`: none)
+    await restorePins(q.getAll("pin"));
+    await refresh();
+  } else await refresh({pinAfter: "reference"});
   lab.ready = true;
+  syncUrl();
 }
 start().catch((err) => say("status", `The lab could not start: ${err.message}`, "error"));
