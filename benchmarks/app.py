@@ -148,7 +148,7 @@ def browser_bench(url: str, changes: int) -> dict:
         browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.goto(url + "/?scene=serve")
-        page.wait_for_function("window.lab && lab.ready && lab.pending === 0 && !lab.curveWaiting",
+        page.wait_for_function("window.lab && lab.ready && lab.pending === 0 && !lab.curveWaiting && !lab.markerWaiting",
                                timeout=60_000)
         page.evaluate(SLIDER_LOOP, 10)  # warm-up: not counted
         out = page.evaluate(SLIDER_LOOP, changes)

@@ -18,7 +18,7 @@ import ballistica as bl
 from . import scenes
 
 NM = 1e-9
-IDLE = "window.lab && lab.ready && lab.pending === 0 && !lab.curveWaiting"
+IDLE = "window.lab && lab.ready && lab.pending === 0 && !lab.curveWaiting && !lab.markerWaiting"
 
 
 def js_number(x: float, digits: int = 4) -> str:

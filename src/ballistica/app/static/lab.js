@@ -304,19 +304,40 @@ function say(id, text, kind) {
 }
 
 // ------------------------------------------------------------------ the update loop
-async function refresh(options = {}) {
+// One flight request at a time: a change made while one is in flight waits for it, and
+// of the changes that waited only the newest is flown (the others are dropped, never
+// sent); each answer is drawn as it comes, so a dragged slider shows flights all along
+// and the last one drawn is the slider's final set-up.  The trajectory is drawn first;
+// the URL, the range curve (and its marker), the 3-D view and the C_D plot follow when
+// the sliders rest.
+let queue = Promise.resolve();
+function refresh(options = {}) {
   const seq = ++lab.seq;
-  const s = lab.state;
   performance.mark(`change-${seq}`);
-  history.replaceState(null, "", urlOf(s));
+  if (options.pinAfter) lab.pinAfter = options.pinAfter;
   lab.pending++;
+  const turn = queue.then(() => (seq === lab.seq ? fly(seq) : (lab.skipped = (lab.skipped || 0) + 1)))
+                    .finally(() => { lab.pending--; });
+  queue = turn;
+  return turn;
+}
+let urlTimer = null;
+function scheduleUrl() {
+  // the address follows the set-up once the sliders rest (Chromium ignores replaceState
+  // calls beyond a few hundred per 10 s, so it is not written on every move)
+  if (urlTimer === null) lab.pending++;
+  clearTimeout(urlTimer);
+  urlTimer = setTimeout(() => { urlTimer = null; syncUrl(); lab.pending--; }, 200);
+}
+async function fly(seq) {
+  const s = lab.state;
   const doc = scenarioDoc(s);
   try {
     performance.mark(`request-${seq}`);
     const data = await api("/api/simulate", {scenario: doc, points: 161, vacuum_twin: !!s.drag});
-    if (seq !== lab.seq) return;   // a newer change is on its way
     performance.mark(`fetched-${seq}`);
     lab.last = data;
+    lab.lastState = s;
     lab.doc = doc;
     await drawPath();
     performance.mark(`path-${seq}`);
@@ -326,24 +347,30 @@ async function refresh(options = {}) {
     performance.measure(`slider-${seq}`, `change-${seq}`, `drawn-${seq}`);
     if (lab.onDrawn) lab.onDrawn(seq);
     if ($("status").className === "error") say("status", "");   // the error is gone
-    if (options.pinAfter) pin(options.pinAfter);
+    if (lab.pinAfter && seq === lab.seq) { pin(lab.pinAfter); lab.pinAfter = null; }
+    scheduleUrl();
     schedule3d();   // the 3-D view and the C_D plot follow when the sliders rest
     scheduleCurve(doc, s, seq);
   } catch (err) {
-    if (seq !== lab.seq) return;
+    if (seq !== lab.seq) return;   // a newer change is on its way
     lab.errors++;
     say("status", `Cannot fly this set-up: ${err.message}`, "error");
-  } finally {
-    lab.pending--;
+    scheduleUrl();
   }
 }
 
-let curveTimer = null;
+let curveTimer = null, markerTimer = null;
+function scheduleMarker() {
+  // the angle moved: only the curve's marker, once the slider rests (100 ms)
+  clearTimeout(markerTimer);
+  lab.markerWaiting = true;
+  markerTimer = setTimeout(() => { lab.markerWaiting = false; drawRange(); }, 100);
+}
 function scheduleCurve(doc, s, seq) {
   // the range curve does not depend on the angle: only the marker moves; other changes
   // fetch a new curve once the slider rests (250 ms), so dragging never queues curves
   const key = JSON.stringify({...doc, parameters: {...doc.parameters, theta: null}});
-  if (key === lab.curveKey && lab.curve) { drawRange(); return; }
+  if (key === lab.curveKey && lab.curve) { scheduleMarker(); return; }
   clearTimeout(curveTimer);
   lab.curveWaiting = true;
   curveTimer = setTimeout(() => { lab.curveWaiting = false; updateCurve(doc, s, seq, key); }, lab.curve ? 250 : 0);
@@ -462,16 +489,79 @@ function drawPath() {
                    y0: cy - obj.radius_m, y1: cy + obj.radius_m, line: {color: t.target}});
     }
   }
+  // Plotly redraws the whole plot on every change; its legend and an autorange of the
+  // axes are the slow parts of that (the slider's profile, benchmarks/app.py), so the
+  // legend is HTML beside the plot and the axes keep their ranges while the flights fit
   const layout = baseLayout("horizontal distance x (m)", "height y (m)");
   layout.shapes = shapes;
+  layout.showlegend = false;
+  const r = pathRanges(traces, shapes);
+  layout.xaxis.range = r.x;
+  layout.yaxis.range = r.y;
+  drawLegend(traces);
   return Plotly.react("plot-path", traces, layout, CONFIG);
+}
+function niceUp(v) {
+  // the least of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 (x 10^k) at or above v > 0
+  const k = Math.floor(Math.log10(v)), base = Math.pow(10, k);
+  for (const m of [1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10]) if (m * base >= v * (1 - 1e-12)) return m * base;
+  return 10 * base;
+}
+const niceOut = (v) => v > 0 ? niceUp(v) : v < 0 ? -niceUp(-v) : 0;
+function pathRanges(traces, shapes) {
+  // axis ranges that change only when the flights outgrow them or fill less than 60 %
+  // of them, so that most slider moves redraw the lines and not the axes
+  let x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  for (const tr of traces) {
+    for (const v of tr.x) if (v !== null) { if (v < x0) x0 = v; if (v > x1) x1 = v; }
+    for (const v of tr.y) if (v !== null) { if (v < y0) y0 = v; if (v > y1) y1 = v; }
+  }
+  for (const sh of shapes) { x0 = Math.min(x0, sh.x0); x1 = Math.max(x1, sh.x1); y0 = Math.min(y0, sh.y0); y1 = Math.max(y1, sh.y1); }
+  const padX = 0.04 * Math.max(x1 - x0, 1e-9), padY = 0.06 * Math.max(y1 - y0, 1e-9);
+  const want = {x: [x0 < 0 ? x0 - padX : 0, x1 + padX], y: [y0 < 0 ? y0 - padY : 0, y1 + padY]};
+  const prev = lab.pathRange;
+  const fits = (a, b) => a[0] >= b[0] && a[1] <= b[1] && (a[1] - a[0]) >= 0.6 * (b[1] - b[0]);
+  if (!prev || !fits(want.x, prev.x) || !fits(want.y, prev.y)) {
+    lab.pathRange = {x: [niceOut(want.x[0]), niceOut(want.x[1]) || 1], y: [niceOut(want.y[0]), niceOut(want.y[1]) || 1]};
+    lab.pathRanges = (lab.pathRanges || 0) + 1;
+  }
+  return {x: [...lab.pathRange.x], y: [...lab.pathRange.y]};
+}
+function drawLegend(traces) {
+  // the trajectory plot's legend, in HTML: rebuilt only when its entries change
+  const key = traces.map((tr) => `${tr.name}|${tr.mode}|${tr.line ? tr.line.color + tr.line.dash : tr.marker.color}`).join("\n");
+  if (key === lab.legendKey) return;
+  lab.legendKey = key;
+  const ul = $("legend-path");
+  ul.innerHTML = "";
+  const dashes = {dot: "2 4", dash: "8 5", dashdot: "8 4 2 4", longdash: "14 5"};
+  for (const tr of traces) {
+    const li = document.createElement("li");
+    const svg = document.createElementNS("http://www.w3.org/2000/svg", "svg");
+    svg.setAttribute("width", "34"); svg.setAttribute("height", "12"); svg.setAttribute("aria-hidden", "true");
+    if (tr.mode === "markers") {
+      const c = document.createElementNS(svg.namespaceURI, "circle");
+      c.setAttribute("cx", "17"); c.setAttribute("cy", "6"); c.setAttribute("r", "4.5");
+      c.setAttribute("fill", "none"); c.setAttribute("stroke", tr.marker.color); c.setAttribute("stroke-width", "2.5");
+      svg.appendChild(c);
+    } else {
+      const l = document.createElementNS(svg.namespaceURI, "line");
+      l.setAttribute("x1", "1"); l.setAttribute("x2", "33"); l.setAttribute("y1", "6"); l.setAttribute("y2", "6");
+      l.setAttribute("stroke", tr.line.color); l.setAttribute("stroke-width", String(Math.min(tr.line.width, 4)));
+      if (dashes[tr.line.dash]) l.setAttribute("stroke-dasharray", dashes[tr.line.dash]);
+      svg.appendChild(l);
+    }
+    li.appendChild(svg);
+    li.appendChild(document.createTextNode(` ${tr.name}`));
+    ul.appendChild(li);
+  }
 }
 
 function drawRange() {
   const c = lab.curve;
   if (!c || !lab.last) return;
   const t = theme();
-  const s = lab.state;
+  const s = lab.lastState || lab.state;   // the set-up of the flight drawn
   const current = lab.last.run.summary;
   const traces = [
     {name: "with drag", x: c.angle_deg, y: c.range_m, mode: "lines", line: {color: t.current, width: 3}},
@@ -626,7 +716,8 @@ function pin(label) {
   if (!lab.last) return;
   if (lab.pins.length >= MAX_PINS) { say("status", `At most ${MAX_PINS} pinned flights: unpin one first.`, "error"); return; }
   const reference = label === "reference";
-  lab.pins.push({label: pinLabel(lab.state, reference), reference, state: {...lab.state},
+  const flown = lab.lastState || lab.state;   // the set-up of the flight on the screen
+  lab.pins.push({label: pinLabel(flown, reference), reference, state: {...flown},
                  x: lab.last.path.x_m, y: lab.last.path.y_m});
   drawPins();
   drawPath();
