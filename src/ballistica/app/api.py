@@ -230,7 +230,8 @@ def create_app(*, tables_dir: str | Path | None = None, limits: Limits | None = 
         try:
             return function(*args, **kwargs)
         except DocumentError as exc:
-            exc.root = root  # type: ignore[attr-defined]
+            if getattr(exc, "root", None) is None:  # (a scenario's error may be placed already)
+                exc.root = root  # type: ignore[attr-defined]
             raise
 
     errors = m.ERROR_RESPONSES

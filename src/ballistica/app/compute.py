@@ -378,7 +378,11 @@ class Lab:
         if not start_deg < stop_deg:
             raise DocumentError("stop_deg", f"got {stop_deg!r}; allowed: an angle above "
                                             f"start_deg = {start_deg!r}")
-        sc = self.load(document)
+        try:
+            sc = self.load(document)
+        except DocumentError as exc:  # the document's own key path, under "scenario"
+            exc.root = ["body", "scenario"]  # type: ignore[attr-defined]
+            raise
         angles = np.linspace(start_deg, stop_deg, count)
         if extra_deg is not None:
             angles = np.unique(np.append(angles, float(extra_deg)))
@@ -666,7 +670,7 @@ def spin_decay_document(decay: Any) -> dict[str, str] | None:
     if decay.kind == "exponential":
         return {"time_constant": f"{decay.parameter!r} s"}
     if decay.kind == "torque":
-        return {"torque": f"{decay.parameter!r} 1/m"}
+        return {"torque": f"{decay.parameter!r} / m"}  # (the scenario expressions: "/ m")
     return None
 
 
