@@ -61,3 +61,12 @@ def serve_flight(v: float = 30.0, theta: float = 0.0, h: float = 2.5, drag: bool
     environment = bl.Environment(gravity=G, air="isa" if drag else None)
     return bl.fly(launch, body=body or bl.presets.get("tennis-ball"), environment=environment,
                   until=[bl.CrossesPlane(x="12.25 m", terminal=False, name="net"), bl.Ground()])
+
+
+def spun_flight(axis: str = "topspin", rpm: float = 2500.0, v: float = 30.0, theta: float = 0.0,
+                h: float = 2.5) -> bl.Trajectory:
+    """The library's flight of the serve launched with a spin, built directly."""
+    launch = bl.Launch(speed=f"{v} m/s", angle=f"{theta} deg", height=f"{h} m",
+                       spin=bl.Spin(f"{rpm} rpm", axis))
+    return bl.fly(launch, body=bl.presets.get("tennis-ball"), environment=bl.Environment(gravity=G),
+                  until=[bl.CrossesPlane(x="12.25 m", terminal=False, name="net"), bl.Ground()])

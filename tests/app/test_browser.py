@@ -60,6 +60,13 @@ def setup_of(url: str) -> list[tuple[str, str]]:
     return [(k, v) for k, v in parse_qsl(urlsplit(url).query, keep_blank_values=True) if k != "pin"]
 
 
+def pins_of(url: str) -> list[str]:
+    """The pinned set-ups of a page address."""
+    from urllib.parse import parse_qsl, urlsplit
+
+    return [v for k, v in parse_qsl(urlsplit(url).query, keep_blank_values=True) if k == "pin"]
+
+
 def value(page, readout: str) -> float:
     return float(page.locator(f"#{readout}").get_attribute("data-value"))
 
@@ -362,3 +369,158 @@ def test_body_drag_model_air_and_gravity_controls_equal_the_library(lab):
     traj = bl.fly(bl.Launch(speed="30 m/s", angle="3 deg", height="2.5 m"), body=rough,
                   environment=environment, until=[bl.Ground()])
     assert value(lab, "r-range") == pytest.approx(traj.summary.range.m_as("m"), abs=NM)
+
+
+# ------------------------------------------------------------------------------ spin
+
+def enter(page, field: str, number: float) -> None:
+    """Type a number into a number field and commit it (Enter)."""
+    changed(page, lambda: (page.locator(f"#{field}").fill(str(number)),
+                           page.locator(f"#{field}").press("Enter")))
+
+
+def test_spin_controls_fly_export_and_link_as_the_library(lab, tmp_path, artifacts):
+    lab.open("scene=serve&v=30&theta=4")
+    assert lab.locator("#spin-num").input_value() == "0"  # a tennis ball has no spin of its own
+    assert lab.locator("#r-spin").inner_text() == "no spin"
+    plain = value(lab, "r-range")
+    changed(lab, lambda: lab.locator("#axis").select_option("topspin"))
+    assert value(lab, "r-range") == plain  # an axis without a rate changes nothing
+    enter(lab, "spin-num", 2500)
+    assert lab.locator("#spin").input_value() == "2500"
+    direct = scenes.spun_flight("topspin", theta=4.0)
+    assert value(lab, "r-range") == pytest.approx(direct.summary.range.m_as("m"), abs=NM)
+    assert value(lab, "r-range") < plain - 0.1  # topspin: the ball dips
+    assert value(lab, "r-spin") == 2500.0
+    assert lab.locator("#r-spin").inner_text().startswith("2500 rpm topspin at launch")
+    cols = direct.columns(161)
+    assert value(lab, "r-spin-factor") == pytest.approx(cols["spin_factor"].max(), rel=1e-12)
+    assert value(lab, "r-cl") == pytest.approx(cols["lift_coefficient"].max(), rel=1e-12)
+    net_y = float(direct.events["net"].position.m_as("m")[1])
+    assert value(lab, "r-net") == pytest.approx(net_y - 0.91, abs=NM)
+    assert "Stepanek" in lab.locator("#spin-hint").inner_text()
+    # the C_L trace follows when the sliders rest: Stepanek's fit at launch, S = r omega / v
+    lab.wait_for_function("document.getElementById('plot-cd').data.some((d) => d.name === 'C_L')")
+    s0 = 0.0335 * 2500 * 2 * math.pi / 60 / 30
+    assert trace(lab, "plot-cd", "C_L")["y"][0] == pytest.approx(1 / (2.022 + 0.981 / s0), rel=1e-12)
+    # the range curve flies with the spin too
+    curve = trace(lab, "plot-range", "with drag")
+    at = bl.fly(bl.Launch(speed="30 m/s", angle=f"{curve['x'][8]} deg", height="2.5 m",
+                          spin=bl.Spin("2500 rpm", "topspin")),
+                body=bl.presets.get("tennis-ball"), environment=bl.Environment(gravity=scenes.G))
+    assert curve["y"][8] == pytest.approx(at.summary.range.m_as("m"), abs=NM)
+    assert "spin=2500" in lab.url and "axis=topspin" in lab.url
+    lab.screenshot(path=str(artifacts / "lab-spin.png"), full_page=True)
+    # export: `ballistica run` flies the same spinning serve to the same numbers
+    with lab.expect_download() as download:
+        lab.locator("#export").click()
+    path = tmp_path / download.value.suggested_filename
+    download.value.save_as(path)
+    text = path.read_text()
+    assert 'spin_rate = "2500 rpm"' in text and 'axis = "topspin"' in text
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    out = subprocess.run([sys.executable, "-m", "ballistica.cli", "run", str(path), "--json"],
+                         capture_output=True, text=True, timeout=120, env=env, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    run = json.loads(out.stdout)
+    assert run["summary"]["range_m"] == value(lab, "r-range")
+    assert run["summary"]["spin_rate_launch_rpm"] == pytest.approx(2500.0, rel=1e-15)
+    # sidespin: the ball curves to +z by the library's amount
+    changed(lab, lambda: lab.locator("#axis").select_option("sidespin-right"))
+    side = scenes.spun_flight("sidespin-right", theta=4.0).summary.end_position.m_as("m")[2]
+    assert value(lab, "r-lateral") == pytest.approx(side, abs=NM) and side > 0.05
+    assert lab.locator("#r-lateral").inner_text().endswith("to the right")
+    # the link reproduces the spin
+    lab.goto(lab.url)
+    lab.wait_for_function(IDLE)
+    assert lab.locator("#axis").input_value() == "sidespin-right"
+    assert value(lab, "r-lateral") == pytest.approx(side, abs=NM)
+
+
+def test_a_preset_brings_its_own_spin_and_lift(lab):
+    lab.open("scene=free&v=74.65&theta=10.9&h=0")
+    changed(lab, lambda: lab.locator("#preset").select_option("golf-ball"))
+    spin = bl.presets.spin_for("golf-ball")
+    assert float(lab.locator("#spin-num").input_value()) == spin.rpm
+    assert lab.locator("#axis").input_value() == "backspin"
+    assert lab.locator("#lift-box").is_hidden()  # the preset's own lift
+    environment = bl.Environment(gravity=scenes.G)
+    with pytest.warns(bl.drag.ModelRangeWarning):
+        drive = bl.fly(bl.Launch(speed="74.65 m/s", angle="10.9 deg", spin=spin),
+                       body=bl.presets.get("golf-ball"), environment=environment, until=[bl.Ground()])
+    assert value(lab, "r-range") == pytest.approx(drive.summary.range.m_as("m"), abs=NM)
+    assert value(lab, "r-spin") == spin.rpm
+    # another drag model keeps the golf ball's lift table and spin decay (the lift select)
+    changed(lab, lambda: lab.locator("#model").select_option("constant"))
+    assert lab.locator("#lift-box").is_visible() and lab.locator("#lift").input_value() == "golf-ball"
+    golf = bl.presets.get("golf-ball")
+    body = bl.Body(mass=golf.mass, diameter=golf.diameter, drag=0.5, lift=golf.lift,
+                   spin_decay=golf.spin_decay)
+    with pytest.warns(bl.drag.ModelRangeWarning):
+        flown = bl.fly(bl.Launch(speed="74.65 m/s", angle="10.9 deg", spin=spin), body=body,
+                       environment=environment, until=[bl.Ground()])
+    assert value(lab, "r-range") == pytest.approx(flown.summary.range.m_as("m"), abs=NM)
+    changed(lab, lambda: lab.locator("#lift").select_option("none"))
+    assert "spin changes nothing" in lab.locator("#spin-hint").inner_text()
+    assert lab.locator("#r-cl").inner_text().startswith("0")
+    # a spin preset sets rate and axis
+    changed(lab, lambda: lab.locator("#spin-preset").select_option("tennis-slice-serve"))
+    assert float(lab.locator("#spin-num").input_value()) == 2500.0
+    assert lab.locator("#axis").input_value() == "sidespin-left"
+
+
+# ------------------------------------------------------------------------------ pins
+
+def pinned_traces(page) -> list[dict]:
+    return page.evaluate("""document.getElementById('plot-path').data
+        .filter((d) => d.name.startsWith('pinned'))
+        .map((d) => ({name: d.name, x: Array.from(d.x), y: Array.from(d.y), dash: d.line.dash}))""")
+
+
+def test_pinned_flights_live_in_the_url(lab, browser, artifacts):
+    lab.open("scene=serve&v=30&theta=2")
+    lab.locator("#unpin-all").click()
+    assert pinned_traces(lab) == []
+    changed(lab, lambda: lab.locator("#speed").fill("26"))
+    lab.locator("#pin").click()
+    enter(lab, "angle-num", 6)
+    enter(lab, "spin-num", 1800)
+    changed(lab, lambda: lab.locator("#axis").select_option("topspin"))
+    lab.locator("#pin").click()
+    changed(lab, lambda: lab.locator("#speed").fill("33"))
+    lab.wait_for_function(IDLE)
+    pins = pinned_traces(lab)
+    assert len(pins) == 2 and all(p["dash"] not in (None, "solid") for p in pins)
+    # the pins are the library's flights of their set-ups
+    first = scenes.serve_flight(v=26.0, theta=2.0).summary.range.m_as("m")
+    second = scenes.spun_flight("topspin", rpm=1800.0, v=26.0, theta=6.0).summary.range.m_as("m")
+    assert pins[0]["x"][-1] == pytest.approx(first, abs=NM)
+    assert pins[1]["x"][-1] == pytest.approx(second, abs=NM)
+    link = lab.url
+    assert len(pins_of(link)) == 2 and "x_m" not in link and len(link) < 1500  # set-ups, not points
+    # a fresh page from the link: both dashed traces are back, with the same numbers
+    fresh = browser.new_context(viewport={"width": 1280, "height": 900}).new_page()
+    errors = []
+    fresh.on("pageerror", lambda e: errors.append(str(e)))
+    fresh.goto(link)
+    fresh.wait_for_function(IDLE, timeout=30_000)
+    assert pinned_traces(fresh) == pins
+    assert fresh.locator("#pins li").count() == 2
+    assert "1800 rpm topspin" in fresh.locator("#pins li").nth(1).inner_text()
+    assert value(fresh, "r-range") == value(lab, "r-range")  # and the current flight
+    fresh.screenshot(path=str(artifacts / "lab-pins-from-link.png"), full_page=True)
+    # unpinned in the link, nothing is pinned again on load (not even the reference)
+    fresh.locator("#unpin-all").click()
+    fresh.goto(fresh.url)
+    fresh.wait_for_function(IDLE, timeout=30_000)
+    assert pinned_traces(fresh) == []
+    assert errors == []
+    fresh.context.close()
+
+
+def test_a_link_pins_at_most_four_flights(lab, live_server):
+    pin = "scene%3Dserve%26v%3D{}"
+    lab.open("scene=serve&" + "&".join(f"pin={pin.format(20 + i)}" for i in range(6)))
+    assert len(pinned_traces(lab)) == 4
+    assert "first 4" in lab.locator("#status").inner_text()
+    assert len(pins_of(lab.url)) == 4

@@ -25,7 +25,7 @@ schema = schemathesis.openapi.from_asgi("/openapi.json", create_app(tables_dir=_
 def test_every_operation_is_in_the_schema(app):
     paths = app.openapi()["paths"]
     expected = {"/health", "/api/limits", "/api/simulate", "/api/solve", "/api/range-curve",
-                "/api/presets", "/api/tables", "/api/tables/{name}",
+                "/api/presets", "/api/spin-presets", "/api/tables", "/api/tables/{name}",
                 "/api/tables/{name}/evaluate", "/api/scenarios", "/api/scenarios/validate",
                 "/api/scenarios/run", "/api/scenarios/toml"}
     assert set(paths) == expected

@@ -26,13 +26,7 @@ def spun(axis: str = "topspin", rpm: float = 2500.0, **kw) -> dict:
     return doc
 
 
-def spun_flight(axis: str = "topspin", rpm: float = 2500.0, v: float = 30.0, theta: float = 0.0,
-                h: float = 2.5) -> bl.Trajectory:
-    """The library's flight of the same launch, built directly (no loader, no API)."""
-    launch = bl.Launch(speed=f"{v} m/s", angle=f"{theta} deg", height=f"{h} m",
-                       spin=bl.Spin(f"{rpm} rpm", axis))
-    return bl.fly(launch, body=bl.presets.get("tennis-ball"), environment=bl.Environment(gravity=scenes.G),
-                  until=[bl.CrossesPlane(x="12.25 m", terminal=False, name="net"), bl.Ground()])
+spun_flight = scenes.spun_flight
 
 
 @pytest.mark.parametrize("axis", ["topspin", "backspin", "sidespin-right", "sidespin-left"])

@@ -400,6 +400,7 @@ class Lab:
                 try:
                     with warnings.catch_warnings():
                         warnings.simplefilter("ignore", bl.TableDomainWarning)
+                        warnings.simplefilter("ignore", bl.drag.ModelRangeWarning)  # (the flight's own says it)
                         traj = bl.fly(shot, body=case.body, environment=case.environment, until=ground,
                                       max_steps=steps, **options)
                 except bl.IntegrationLimitError as exc:

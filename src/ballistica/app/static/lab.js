@@ -725,8 +725,8 @@ function pin(label) {
 }
 async function restorePins(codes) {
   // the pins of a link: each set-up flown again by the API (the same numbers as when pinned)
-  const wanted = codes.filter((c) => c !== "").slice(0, MAX_PINS);
-  if (codes.filter((c) => c !== "").length > MAX_PINS) say("status", `The link pins more than ${MAX_PINS} flights: the first ${MAX_PINS} are shown.`, "error");
+  const given = codes.filter((c) => c !== ""), wanted = given.slice(0, MAX_PINS);
+  const notes = given.length > MAX_PINS ? [`The link pins ${given.length} flights: the first ${MAX_PINS} are shown.`] : [];
   const flown = await Promise.all(wanted.map(async (code) => {
     const q = new URLSearchParams(code);
     const state = stateFromQuery(q);
@@ -735,12 +735,13 @@ async function restorePins(codes) {
       const reference = q.get("ref") === "1";
       return {label: pinLabel(state, reference), reference, state, x: data.path.x_m, y: data.path.y_m};
     } catch (err) {
-      say("status", `A pinned flight of the link cannot be flown (${err.message}): it is left out.`, "error");
+      notes.push(`A pinned flight of the link cannot be flown (${err.message}): it is left out.`);
       return null;
     }
   }));
   lab.pins = flown.filter((p) => p !== null);
   drawPins();
+  return notes;
 }
 function drawPins() {
   const ul = $("pins");
@@ -903,8 +904,9 @@ async function start() {
   bindControls();
   const q = new URLSearchParams(location.search);
   if (q.has("pin")) {   // a link with its pins (or `pin=`: none)
-    await restorePins(q.getAll("pin"));
+    const notes = await restorePins(q.getAll("pin"));
     await refresh();
+    if (notes.length) say("status", notes.join(" "), "error");
   } else await refresh({pinAfter: "reference"});
   lab.ready = true;
   syncUrl();
