@@ -290,7 +290,9 @@ def create_app(*, tables_dir: str | Path | None = None, limits: Limits | None = 
     async def simulate(request: m.SimulateIn) -> JSONResponse:
         """Fly the scenario: the `ballistica run --json` object (`run`), a sampled path of
         `points` evenly spaced times (at most `max_points`), the Reynolds number and Cd
-        along it, and with `vacuum_twin` the same launch in a vacuum."""
+        along it, for a spinning launch (`launch.spin`) the spin rate, the spin factor S
+        and C_L along it (`spin`), and with `vacuum_twin` the same launch in a vacuum.
+        The `server-timing` header gives the flight's and the JSON's milliseconds."""
         start = time.perf_counter()
         out = await fly(located, ["body", "scenario"], lab.simulate, request.scenario,
                         request.points, request.vacuum_twin)
