@@ -524,3 +524,41 @@ def test_a_link_pins_at_most_four_flights(lab, live_server):
     assert len(pinned_traces(lab)) == 4
     assert "first 4" in lab.locator("#status").inner_text()
     assert len(pins_of(lab.url)) == 4
+
+
+# ------------------------------------------------------------------ slider responsiveness
+
+def test_a_burst_of_slider_moves_flies_only_the_newest(lab):
+    lab.open("scene=serve&v=30&theta=2")
+    sent = []
+    lab.on("request", lambda r: sent.append(json.loads(r.post_data)) if r.url.endswith("/api/simulate") else None)
+    before = lab.evaluate("lab.redraws")
+    skipped = lab.evaluate("lab.skipped || 0")
+    lab.evaluate("""() => { const el = document.getElementById('speed');
+        for (let v = 20; v <= 29; v++) { el.value = v; el.dispatchEvent(new Event('input', {bubbles: true})); } }""")
+    lab.wait_for_function(f"lab.redraws > {before} && {IDLE}")
+    speeds = [body["scenario"]["parameters"]["v"] for body in sent]
+    assert speeds == ["29 m/s"]  # one request at a time, and of the waiting ones the newest
+    assert lab.evaluate("lab.skipped") - skipped == 9
+    assert value(lab, "r-range") == pytest.approx(
+        scenes.serve_flight(v=29.0, theta=2.0).summary.range.m_as("m"), abs=NM)
+    assert "v=29" in lab.url  # the address follows once the slider rests
+
+
+def test_the_trajectory_plot_keeps_its_axes_while_the_flight_fits(lab):
+    lab.open("scene=serve&v=30&theta=2")
+    lab.locator("#unpin-all").click()  # (a pin would hold the axes open)
+    legend = lab.locator("#legend-path li").all_inner_texts()
+    names = lab.evaluate("document.getElementById('plot-path').data.map((d) => d.name)")
+    assert [t.strip() for t in legend] == names  # the HTML legend lists every line
+    ranges = lab.evaluate("lab.pathRanges")
+    axis = lambda: lab.evaluate("document.getElementById('plot-path').layout.xaxis.range")  # noqa: E731
+    first = axis()
+    changed(lab, lambda: lab.locator("#speed").fill("30.5"))
+    assert lab.evaluate("lab.pathRanges") == ranges and axis() == first
+    assert first[1] >= max(trace(lab, "plot-path", "current")["x"])
+    changed(lab, lambda: lab.locator("#speed").fill("60"))  # outgrows them: new ranges
+    assert lab.evaluate("lab.pathRanges") == ranges + 1
+    assert axis()[1] >= max(trace(lab, "plot-path", "same launch, no drag")["x"]) > first[1]
+    changed(lab, lambda: lab.locator("#speed").fill("10"))  # fills too little: they shrink
+    assert axis()[1] < first[1] and axis()[1] >= max(trace(lab, "plot-path", "current")["x"])

@@ -865,7 +865,7 @@ async function importToml() {
       if (air.density !== undefined) notes.push("fixed air properties become ISA air");
     }
     const body = doc.body || {};
-    if (body.preset) { s.preset = body.preset; s.model = "preset"; }
+    if (body.preset) { s.preset = body.preset; s.model = "preset"; s.lift = ownLift(body.preset); }
     else if (su.body) {
       const same = lab.presets.find((p) => Math.abs(p.mass_kg - su.body.mass_kg) < 1e-12 && Math.abs(p.diameter_m - su.body.diameter_m) < 1e-12);
       if (same) s.preset = same.name; else { s.preset = "custom"; s.mass = su.body.mass_kg * 1000; s.diam = su.body.diameter_m * 1000; }
