@@ -30,6 +30,7 @@ from .errors import (
     IntegrationLimitError as IntegrationLimitError,
     NoSolutionError as NoSolutionError,
     ScenarioError as ScenarioError,
+    SearchBudgetError as SearchBudgetError,
 )
 from .events import (
     Apex as Apex,

@@ -204,7 +204,7 @@ def test_a_fall_toward_a_far_floor_with_long_flights_stops_on_the_step_budget():
     together, max_total_steps, stops it (counted), with the error that says so."""
     problem = AimProblem(SOCCER_FAR["target"], SOCCER_FAR["speed"], presets.get("soccer-ball"),
                          height=SOCCER_FAR["height"], max_steps=1_000_000)
-    with pytest.raises(SearchBudgetError, match=f"max_total_steps={SOLVE_MAX_TOTAL_STEPS}") as info:
+    with pytest.raises(bl.SearchBudgetError, match=f"max_total_steps={SOLVE_MAX_TOTAL_STEPS}") as info:
         problem.angles()
     assert problem.steps == SOLVE_MAX_TOTAL_STEPS  # every allowed step, not one more
     assert info.value.best == {"steps": SOLVE_MAX_TOTAL_STEPS, "budget": SOLVE_MAX_TOTAL_STEPS}
