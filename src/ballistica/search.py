@@ -999,15 +999,16 @@ def _flat_root_of_target(row, static, index, scratch, iout):
                       scratch, iout)
 
 
-def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_threads, status,
-                        angles, results, errors, evals):
+def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_threads, out):
     """For each target row i (``layout.target_rows``): the search
     :meth:`AimProblem._flat_from_vacuum_guess` makes (``_flat_root`` from its guess with
     its slope, speed and angle tolerance) on the workspace of target i
     (:func:`_flat_root_of_target`), and the answer's verification (:func:`_verify`) as
     ``AimProblem._solution`` makes it; status INV_NO_BRACKET where the search closed on
     a jump (as ``_closed_on_a_jump``).  Chunks of targets run in parallel, each on its
-    own copy of the arrays of ``lowering.aim_problem``."""
+    own copy of the arrays of ``lowering.aim_problem``.  ``out`` = (status, angles,
+    results (n, N_RESULT), errors, evals), one row per target."""
+    status, angles, results, errors, evals = out
     bounds = chunk_bounds(rows.shape[0], n_threads)
     for c in numba.prange(bounds.shape[0] - 1):
         static = static0.copy()
@@ -1175,8 +1176,8 @@ def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
         evals = np.empty(m)
         tol = batch.probe.tolerance
         _flat_roots_many(rows, tol, arrays.static, arrays.index, arrays.scratch, arrays.iout,
-                         numba.get_num_threads() if threads is None else int(threads), status,
-                         angles, results, errors, evals)
+                         numba.get_num_threads() if threads is None else int(threads),
+                         (status, angles, results, errors, evals))
         miss = np.abs(results[:, lay.R_MISS])
         good = (status == inv.INV_OK) & (miss + errors <= tol)  # else: AimProblem, flagged
         j = idx[good]
