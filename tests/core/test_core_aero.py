@@ -192,20 +192,3 @@ def test_tables_reproduce_their_points(name):
     # the G1 and G7 anchors of physics-data §0 #9
     if name in ("g1", "g7"):
         assert model.cd(mach=1.0)[0] == {"g1": 0.4805, "g7": 0.3803}[name]
-
-
-def test_knot_interval_is_the_interval_bisection_finds():
-    """The guessed-then-walked search finds the same interval as bisection on even,
-    uneven and clustered knots (x[lo] <= u < x[lo + 1])."""
-    rng = np.random.default_rng(7)
-    tables = [np.linspace(0.0, 5.0, 81), np.sort(rng.uniform(0, 1, 40)) ** 3,
-              np.concatenate([np.linspace(0, 1, 5), np.linspace(1.001, 1.002, 50), [9.0]]),
-              np.array([1.0, 2.0])]
-    for x in tables:
-        x = np.unique(x)
-        u = rng.uniform(x[0], x[-1], 2000)
-        u = np.concatenate([u, x[1:-1], np.nextafter(x[1:], -np.inf)])
-        u = u[(u > x[0]) & (u < x[-1])]
-        expected = np.searchsorted(x, u, side="right") - 1
-        got = np.array([aero.knot_interval(x, v) for v in u])
-        assert np.array_equal(got, expected)

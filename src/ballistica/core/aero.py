@@ -114,41 +114,6 @@ def pchip_slopes(x, y, out):
 
 
 @kernel
-def knot_interval(x, u):
-    """The index lo with x[lo] <= u < x[lo + 1], for x[0] < u < x[-1] (x increasing).
-
-    Tables are mostly evenly spaced (0.1 decade of Re, 0.05 Mach), so the search starts
-    at the index a uniform grid would give and walks from there; after four steps it
-    falls back to bisection of what is left, so an uneven table costs O(log n).  The
-    result is the unique interval, whichever way it is found."""
-    n = x.shape[0]
-    lo = int((u - x[0]) / (x[n - 1] - x[0]) * (n - 1))
-    lo = min(max(lo, 0), n - 2)
-    for _ in range(4):
-        if x[lo] > u:
-            lo -= 1
-        elif x[lo + 1] <= u:
-            lo += 1
-        else:
-            return lo
-    if x[lo] <= u < x[lo + 1]:
-        return lo
-    a = 0
-    b = n - 1
-    if x[lo] > u:
-        b = lo
-    else:
-        a = lo + 1
-    while b - a > 1:  # bisection: x[a] <= u < x[b]
-        mid = (a + b) // 2
-        if x[mid] <= u:
-            a = mid
-        else:
-            b = mid
-    return a
-
-
-@kernel
 def pchip_eval(x, y, d, u):
     """Evaluate the PCHIP interpolant with knots (x, y) and slopes d at u.
 
@@ -160,8 +125,14 @@ def pchip_eval(x, y, d, u):
         return y[0], (BELOW_DOMAIN if u < x[0] else IN_DOMAIN)
     if u >= x[n - 1]:
         return y[n - 1], (ABOVE_DOMAIN if u > x[n - 1] else IN_DOMAIN)
-    lo = knot_interval(x, u)
-    hi = lo + 1
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:  # binary search: x[lo] <= u < x[hi]
+        mid = (lo + hi) // 2
+        if x[mid] <= u:
+            lo = mid
+        else:
+            hi = mid
     h = x[hi] - x[lo]
     t = (u - x[lo]) / h
     t2 = t * t
