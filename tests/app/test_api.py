@@ -182,6 +182,9 @@ def test_solve_in_a_vacuum_is_the_closed_form(client):
     flat, lofted = bl.analytic.angles_through(speed="100 m/s", target=("100 m", "0 m"),
                                               gravity=scenes.G)
     assert hit["angle_deg"] == pytest.approx(flat.angle.m_as("deg"), abs=TIGHT_DEG)
+    # the library's verified miss and flag come along (vacuum: the closed form's miss)
+    assert hit["meets_tolerance"] is True and hit["miss_error_m"] >= 0.0
+    assert hit["miss_m"] <= 1e-6
     lob = client.post("/api/solve", json={"scenario": scenes.target(drag=False),
                                           "problem": "hit-target", "branch": "lofted"}).json()
     assert lob["angle_deg"] == pytest.approx(lofted.angle.m_as("deg"), abs=1e-7)
@@ -404,3 +407,23 @@ def test_export_toml_runs_to_the_same_numbers(client):
     text = client.post("/api/scenarios/toml", json={"scenario": doc}).json()["toml"]
     simulated = client.post("/api/simulate", json={"scenario": doc}).json()["run"]
     assert scenario.loads(text).run().to_json()["summary"] == simulated["summary"]
+
+
+def test_solve_hit_target_carries_the_flag_of_an_answer_outside_its_tolerance(client):
+    """Loose search flights (rtol 1e-3, a constant-C_D pellet) find an angle whose verified
+    miss is above the solver's 1e-6 m: the API returns it flagged with the library's own
+    numbers, as ``solve.angles_through`` does."""
+    doc = scenes.target(v=100)
+    doc["body"] = {"mass": "0.5 g", "diameter": "4.5 mm", "drag": 0.5}
+    doc["solver"] = {"rtol": 1e-3, "atol": 1e-3}
+    got = client.post("/api/solve", json={"scenario": doc, "problem": "hit-target",
+                                          "branch": "lofted"}).json()
+    (direct,) = bl.solve.angles_through(
+        target=("100 m", "0 m"), speed="100 m/s", body=bl.Body("0.5 g", "4.5 mm", 0.5),
+        environment=bl.Environment(gravity=scenes.G, air=bl.Air.isa(altitude="0 m")),
+        branch="lofted", rtol=1e-3, atol=1e-3)
+    assert got["status"] == "solved" and got["meets_tolerance"] is False
+    assert not direct.meets_tolerance
+    assert got["angle_deg"] == pytest.approx(direct.angle.m_as("deg"), abs=1e-9)
+    assert got["miss_m"] == pytest.approx(direct.miss.m_as("m"), rel=1e-9)
+    assert got["miss_m"] > 1e-6

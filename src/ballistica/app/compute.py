@@ -471,7 +471,8 @@ class Lab:
                     got = answer.as_si_dict()
                     out.update(angle_deg=got["angle_deg"],
                                flight_time_s=got["flight_time_s"], miss_m=got["miss_m"],
-                               branch=branch)
+                               miss_error_m=got["miss_error_m"],
+                               meets_tolerance=got["meets_tolerance"], branch=branch)
                 else:
                     answer = bl.solve.angle_of_max_range(landing_height="0 m", **common,
                                                          **options)

@@ -784,7 +784,14 @@ async function solve(problem) {
       $("angle-num").value = Number(r.angle_deg.toFixed(6));
       const what = {"lowest-angle-over-net": `lowest angle over the net (the ball, radius ${length(r.ball_radius_m || 0)}, just passes over)`,
                     "hit-target": "angle through the apple's centre", "max-range": `angle of maximum range (${fmt(r.range_m)} m)`}[problem];
-      say("solve-status", `${what}: ${fmt(r.angle_deg, 6)}°`, "ok");
+      if (r.meets_tolerance === false) {
+        // the library returns a branch it could not bring within its tolerance flagged,
+        // with its verified miss: say so instead of presenting it as a hit
+        say("solve-status", `${what}: ${fmt(r.angle_deg, 6)}°, but its verified miss, ` +
+            `${length(r.miss_m)} (± ${length(r.miss_error_m)}), is above the solver's tolerance`, "error");
+      } else {
+        say("solve-status", `${what}: ${fmt(r.angle_deg, 6)}°`, "ok");
+      }
       $("solve-status").dataset.angle = String(r.angle_deg);
       await refresh();
     } else {
