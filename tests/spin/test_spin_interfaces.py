@@ -97,6 +97,33 @@ ground = {}
     assert rate[-1] == pytest.approx(rate[0] * math.exp(-traj.t.m_as("s")[-1] / 3), rel=1e-8)
 
 
+def test_the_torque_decay_spelling_the_loader_suggests_loads():
+    """The spin_decay error message (and the schema's docs) spell the torque coefficient
+    as the scenario grammar reads it: "8.948e-4 / m" (a juxtaposed "1/m" after a number
+    is a missing operator there)."""
+    text = """
+name = "decaying ball"
+[launch]
+speed = "30 m/s"
+angle = "20 deg"
+spin = "2000 rpm"
+[body]
+mass = "57 g"
+diameter = "6.7 cm"
+drag = 0.55
+lift = "stepanek"
+spin_decay = { time_constant = "3 s", torque = "8.948e-4 / m" }
+[[stop]]
+ground = {}
+"""
+    with pytest.raises(ScenarioError) as info:
+        scenario.loads(text)
+    suggested = str(info.value).split("torque = ")[1].strip().strip("'\"")
+    sc = scenario.loads(text.replace('time_constant = "3 s", ', "").replace(
+        '"8.948e-4 / m"', f'"{suggested}"'))
+    assert sc.body.spin_decay == bl.SpinDecay.torque("8.948e-4 1/m")
+
+
 def _run(capsys, *argv):
     code = main(list(argv))
     out, err = capsys.readouterr()

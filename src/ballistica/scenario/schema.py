@@ -33,7 +33,7 @@ Rules:
   ``[["0.462 lb/in^2", "2600 ft/s"], ..., ["0.405 lb/in^2", "0 ft/s"]]``;
 * ``body.lift`` is a lift model name or a C_L(S) table ``{ table = "cl.csv", ... }``;
   ``body.spin_drag`` is ``{ kind, coefficient }``; ``body.spin_decay`` is
-  ``{ time_constant = "25 s" }`` or ``{ torque = "8.948e-4 1/m" }``.
+  ``{ time_constant = "25 s" }`` or ``{ torque = "8.948e-4 / m" }``.
 
 :func:`describe_error` turns one pydantic error into a key path and a sentence.
 """
@@ -380,7 +380,7 @@ class SpinDecaySpec(_Table):
     def _one(self) -> "SpinDecaySpec":
         if len(self.given()) != 1:
             raise _custom("spin_decay", 'give exactly one of time_constant = "25 s" '
-                                        '(exponential) or torque = "8.948e-4 1/m"')
+                                        '(exponential) or torque = "8.948e-4 / m"')
         return self
 
 
