@@ -71,9 +71,7 @@ def test_scenario_spin_errors_name_the_key(spin, environment, path, text):
     assert info.value.key_path == path and text in str(info.value)
 
 
-def test_scenario_body_lift_keys(tmp_path):
-    (tmp_path / "cl.csv").write_text("# tunnel\ns,cl\n0,0\n0.2,0.15\n0.5,0.3\n")
-    text = """
+_SPINNING_BALL = """
 name = "own ball"
 [launch]
 speed = "30 m/s"
@@ -82,7 +80,12 @@ spin = "2000 rpm"
 [body]
 mass = "57 g"
 diameter = "6.7 cm"
-drag = 0.55
+drag = 0.55"""
+
+
+def test_scenario_body_lift_keys(tmp_path):
+    (tmp_path / "cl.csv").write_text("# tunnel\ns,cl\n0,0\n0.2,0.15\n0.5,0.3\n")
+    text = _SPINNING_BALL + """
 lift = { table = "cl.csv" }
 spin_drag = { kind = "per-s", coefficient = 0.1 }
 spin_decay = { time_constant = "3 s" }
@@ -101,16 +104,7 @@ def test_the_torque_decay_spelling_the_loader_suggests_loads():
     """The spin_decay error message (and the schema's docs) spell the torque coefficient
     as the scenario grammar reads it: "8.948e-4 / m" (a juxtaposed "1/m" after a number
     is a missing operator there)."""
-    text = """
-name = "decaying ball"
-[launch]
-speed = "30 m/s"
-angle = "20 deg"
-spin = "2000 rpm"
-[body]
-mass = "57 g"
-diameter = "6.7 cm"
-drag = 0.55
+    text = _SPINNING_BALL + """
 lift = "stepanek"
 spin_decay = { time_constant = "3 s", torque = "8.948e-4 / m" }
 [[stop]]
