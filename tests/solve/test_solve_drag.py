@@ -75,13 +75,14 @@ def _solve(name, env, v, target, h, **options):
 
 # --- every answer hits ---------------------------------------------------------------
 
-# Bodies whose Cd comes from a table (seed-rigid-body: rough-sphere Cd(Re); the pellet:
-# G1 Cd(Mach)) make the flown height at X a noisy function of the launch angle on lofted
-# shots: ~1e-6 m at the default rtol = atol = 1e-10 (a constant Cd or the Morrison
-# correlation: ~1e-13 m), because DOP853's error estimate misjudges steps that cross
-# the C1 PCHIP knots.  A lofted answer found by the solver's flights can then miss by
-# more than 1 um when re-flown by fly() with its other events.  Those cases are asked
-# for rtol = atol = 1e-13 (noise 3e-8 to 3e-7 m), and for 1 nm on the flat shot only.
+# The bodies whose Cd comes from a table (seed-rigid-body: rough-sphere Cd(Re); the
+# pellet: G1 Cd(Mach)) have the long lofted shots here (6 s and 16 s), whose flights are
+# accurate to ~2e-8 m at the default rtol 1e-10: they are asked for rtol = atol = 1e-13,
+# where the solver's verified miss and fly() agree to 10 nm on both branches, at 1 um and
+# at 1 nm.  (Before steps ended on the tables' knots, DOP853's error estimate misjudged
+# the steps that crossed the C1 PCHIP knots: the flown height was a noisy function of
+# the angle at 3e-8 to 3e-7 m even at rtol 1e-13, so these cases allowed 0.5 um and
+# asked for 1 nm on the flat shot only.)
 TABLE_DRAG = ("seed-rigid-body", "air-rifle-pellet")
 
 
@@ -91,9 +92,8 @@ def test_every_solution_hits_the_target_when_flown(name, env, v, target, h, tole
     tight = tolerance == "1e-9 m"
     options = {"rtol": 1e-13, "atol": 1e-13} if name in TABLE_DRAG else (
         {"rtol": 1e-12, "atol": 1e-12} if tight else {})
-    branch = "flat" if tight and name in TABLE_DRAG else "both"
-    found = _solve(name, env, v, target, h, tolerance=tolerance, branch=branch, **options)
-    assert len(found) == (1 if branch == "flat" else 2)
+    found = _solve(name, env, v, target, h, tolerance=tolerance, branch="both", **options)
+    assert len(found) == 2
     tol = bl.units.to_si(tolerance, "length", "tolerance")
     for sol in found:
         y = height_at(body(name), env, v, sol.angle.m_as("rad"), h, target[0], **options)
@@ -101,8 +101,7 @@ def test_every_solution_hits_the_target_when_flown(name, env, v, target, h, tole
         assert abs(y - target[1]) <= tol
         assert sol.miss.m_as("m") <= tol
         # the solver's own flights and fly() agree to the integrator's error
-        noise = 0.5 * UM if name in TABLE_DRAG else 10 * NM
-        assert sol.miss.m_as("m") == pytest.approx(abs(y - target[1]), abs=noise)
+        assert sol.miss.m_as("m") == pytest.approx(abs(y - target[1]), abs=10 * NM)
 
 
 @pytest.mark.parametrize("name, env, v, target, h", CASES)
