@@ -156,6 +156,30 @@ def test_solve_max_range_and_no_solution(lab):
     assert float(lab.locator("#angle").input_value()) == pytest.approx(direct.angle.m_as("deg"), abs=1e-7)
 
 
+def test_a_flagged_answer_is_said_to_miss_its_tolerance(lab):
+    """When the library returns an answer flagged (its verified miss above the solver's
+    tolerance), the page moves the slider to it but says that it misses, with the miss.
+    The solve request is sent with loose search flights (rtol 1e-3, a constant-Cd pellet)
+    so that the server's real answer is flagged."""
+    import json as _json
+
+    def loosen(route):
+        doc = _json.loads(route.request.post_data)
+        doc["scenario"]["body"] = {"mass": "0.5 g", "diameter": "4.5 mm", "drag": 0.5}
+        doc["scenario"]["solver"] = {"rtol": 1e-3, "atol": 1e-3}
+        route.continue_(post_data=_json.dumps(doc))
+
+    lab.open("scene=target&v=100")
+    lab.route("**/api/solve", loosen)
+    with lab.expect_response("**/api/solve") as answer:
+        changed(lab, lambda: lab.locator("#solve-target").click())
+    got = answer.value.json()
+    assert got["status"] == "solved" and got["meets_tolerance"] is False
+    text = lab.locator("#solve-status").inner_text()
+    assert "above the solver's tolerance" in text
+    assert float(lab.locator("#angle").input_value()) == pytest.approx(got["angle_deg"], abs=1e-9)
+
+
 CSV = "# a table for the lab's browser test\nRe,Cd\n1e3,0.47\n1e4,0.40\n1e5,0.30\n1e6,0.25\n"
 
 
