@@ -211,8 +211,8 @@ def integrate_views(prob, method, controls, output, work):
             aimed = False
             if check_knots and not landing:
                 # aim the step at the next knot it is predicted to reach (core.knots.aim)
-                tau, spent = aim(prob, y, K[0], arg_drag, arg_lift, (skip_drag, skip_lift),
-                                 h_try, on_knot, ytmp, ftmp)
+                tau, spent = aim(prob, y, K[0], (arg_drag, arg_lift), (skip_drag, skip_lift),
+                                 h_try, on_knot, ytmp, ftmp, tmp)
                 nfev += spent
                 if tau < h_try:
                     h_after_landing = h_try  # the width the controller asked for

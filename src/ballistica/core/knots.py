@@ -212,16 +212,18 @@ def _crossing_time(d, rate, curvature, h):
 
 
 @kernel
-def aim(prob, y, f0, a_drag, a_lift, skips, h, on_knot, ytmp, ftmp):
+def aim(prob, y, f0, args, skips, h, on_knot, ytmp, ftmp, tmp):
     """The step width that ends on the first interior knot either table is predicted to
     reach within h (h itself if none), and the number of right-hand-side evaluations
-    spent.  ``skips`` = (skip_drag, skip_lift): the knots the step starts on.
+    spent.  ``args`` = (drag, lift) table arguments at y, ``skips`` = (skip_drag,
+    skip_lift): the knots the step starts on; ytmp, ftmp, tmp are state-sized scratch.
 
     The crossing time solves a0 + rate tau + curvature tau^2 / 2 = knot, with the rate
     a forward difference along f0 and the curvature the difference of the rates at y
     and at y + eps f0 (one evaluation of f there): exact to second order, so the step
     lands within about (tau / T)^2 of its change of argument from the knot (T the time
     scale on which the argument changes)."""
+    a_drag, a_lift = args
     eps = 1e-3 * h
     rate_drag = argument_rate(prob, T_DRAG, y, f0, a_drag, eps, ytmp)
     rate_lift = argument_rate(prob, T_LIFT, y, f0, a_lift, eps, ytmp)
@@ -240,23 +242,10 @@ def aim(prob, y, f0, a_drag, a_lift, skips, h, on_knot, ytmp, ftmp):
         a0 = a_drag if which == T_DRAG else a_lift
         rate = rate_drag if which == T_DRAG else rate_lift
         a1 = table_argument(prob, ytmp, which)
-        # the rate at y + eps f0, into a scratch row after ytmp's use (ftmp is read-only)
-        y1_rate = _rate_at(prob, which, ytmp, ftmp, a1, eps)
+        y1_rate = argument_rate(prob, which, ytmp, ftmp, a1, eps, tmp)  # at y + eps f0
         curvature = (y1_rate - rate) / eps
         tau = min(tau, _crossing_time(prob.tables[which, 0, j] - a0, rate, curvature, h))
     return tau, 1
-
-
-@kernel
-def _rate_at(prob, which, y1, f1, a1, eps):
-    """d(argument)/dt at y1 (a forward difference along f1 without scratch: the state is
-    advanced in place and restored)."""
-    for k in range(N_STATE):
-        y1[k] += eps * f1[k]
-    a = table_argument(prob, y1, which)
-    for k in range(N_STATE):
-        y1[k] -= eps * f1[k]
-    return (a - a1) / eps
 
 
 @kernel
