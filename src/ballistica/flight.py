@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import warnings
 from functools import lru_cache
-from typing import Any, Sequence
+from typing import Any, NamedTuple, Sequence
 
 import numpy as np
 
@@ -106,10 +106,23 @@ _NUMBER = (float, int)
 _DEFAULT_STEP = "1 ms"  # fly's default ``step`` (the same object)
 
 
-def _setup(body: Body | None, environment: Environment | None, until: Any, method: str,
-           rtol: Any, atol: Any, max_steps: Any, t_max: Any, max_step: Any, step: Any,
-           keep_dense: Any) -> tuple[lowering.ForceModel, tuple, lowering.FlightProblem, float]:
-    """Validate the options and lower the flight (each piece cached by lowering)."""
+class CheckedOptions(NamedTuple):
+    """fly's options validated and lowered to SI (shared by ``fly`` and the batch)."""
+
+    force: lowering.ForceModel
+    specs: tuple        #: the stop conditions and recorded events, with fly's apex last
+    rtol: float
+    atol: float
+    t_max: float        #: s (inf if none)
+    max_step: float     #: s (inf if none)
+    step: float         #: s, the fixed step of rk4 (1e-3 for the adaptive methods)
+
+
+def check_options(body: Body | None, environment: Environment | None, until: Any,
+                  method: str, rtol: Any, atol: Any, max_steps: Any, t_max: Any,
+                  max_step: Any, step: Any) -> CheckedOptions:
+    """Validate fly's options and lower the forces (cached by lowering); a flight with no
+    terminal stop condition stops at a finite ``t_max`` (an AtTime event), else refused."""
     rtol_f, atol_f = check_solver_options(method, rtol, atol, max_steps)
     force = lowering.force_model(body, environment)
     events = check_events(until)
@@ -122,15 +135,24 @@ def _setup(body: Body | None, environment: Environment | None, until: Any, metho
                              "at least one terminal stop condition (e.g. Ground()), or a "
                              "finite t_max", "the flight could never stop")
         events = events + (AtTime(Q_(t_max_s, "s"), name="t_max"),)  # then t_max is the stop
-    specs = _with_apex(events)
     max_step_s = math.inf if max_step is None else to_si(max_step, "time", "max_step")
     step_s = to_si(step, "time", "step") if method == "rk4" else 1e-3
     if not (max_step_s > 0.0 and step_s > 0.0):
         raise InputError("max_step" if max_step_s <= 0.0 else "step",
                          max_step if max_step_s <= 0.0 else step, "a time > 0 s")
-    problem = lowering.flight_problem(force, specs, method, rtol_f, atol_f, max_steps, t_max_s,
-                                      max_step_s, step_s, bool(keep_dense))
-    return force, specs, problem, t_max_s
+    return CheckedOptions(force, _with_apex(events), rtol_f, atol_f, t_max_s, max_step_s,
+                          step_s)
+
+
+def _setup(body: Body | None, environment: Environment | None, until: Any, method: str,
+           rtol: Any, atol: Any, max_steps: Any, t_max: Any, max_step: Any, step: Any,
+           keep_dense: Any) -> tuple[lowering.ForceModel, tuple, lowering.FlightProblem, float]:
+    """Validate the options and lower the flight (each piece cached by lowering)."""
+    c = check_options(body, environment, until, method, rtol, atol, max_steps, t_max,
+                      max_step, step)
+    problem = lowering.flight_problem(c.force, c.specs, method, c.rtol, c.atol, max_steps,
+                                      c.t_max, c.max_step, c.step, bool(keep_dense))
+    return c.force, c.specs, problem, c.t_max
 
 
 def fly(launch: Launch, body: Body | None = None, environment: Environment | None = None,

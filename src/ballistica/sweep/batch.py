@@ -34,10 +34,9 @@ import numpy as np
 from .. import flight as fl
 from .. import lowering
 from ..errors import InputError
-from ..events import AtTime, check_events
+from ..events import check_events
 from ..scenario import Scenario
 from ..trajectory import APEX_EVENT_NAME, Status
-from ..units import Q_, to_si
 from .engine import Layout, _fill_from_arrays, run_flights_single
 
 __all__ = ["Group", "lower_group", "run_flights_batch", "fly_starts"]
@@ -68,27 +67,12 @@ def lower_group(body: Any, environment: Any, until: Sequence[Any],
         raise InputError("solver", sorted(unknown)[0], "one of " + ", ".join(_OPTIONS))
     method = options.get("method", fl.DEFAULT_METHOD)
     max_steps = options.get("max_steps", fl.DEFAULT_MAX_STEPS)
-    rtol, atol = fl.check_solver_options(method, options.get("rtol", fl.DEFAULT_RTOL),
-                                         options.get("atol", fl.DEFAULT_ATOL), max_steps)
-    force = lowering.force_model(body, environment)
-    events = check_events(until)
-    t_max = options.get("t_max")
-    t_max_s = math.inf if t_max is None else to_si(t_max, "time", "t_max")
-    if not t_max_s > 0.0:
-        raise InputError("t_max", t_max, "a time > 0 s")
-    if not any(e.terminal for e in events):
-        if math.isinf(t_max_s):
-            raise InputError("until", [e.name for e in events] or None,
-                             "at least one terminal stop condition (e.g. Ground()), or a "
-                             "finite t_max", "the flight could never stop")
-        events = events + (AtTime(Q_(t_max_s, "s"), name="t_max"),)
-    specs = fl._with_apex(events)  # noqa: SLF001 - fly's own event list (the apex last)
-    max_step = options.get("max_step")
-    max_step_s = math.inf if max_step is None else to_si(max_step, "time", "max_step")
-    step_s = to_si(options.get("step", "1 ms"), "time", "step") if method == "rk4" else 1e-3
-    if not (max_step_s > 0.0 and step_s > 0.0):
-        raise InputError("max_step" if max_step_s <= 0.0 else "step",
-                         max_step if max_step_s <= 0.0 else options.get("step"), "a time > 0 s")
+    c = fl.check_options(body, environment, until, method,
+                         options.get("rtol", fl.DEFAULT_RTOL), options.get("atol", fl.DEFAULT_ATOL),
+                         max_steps, options.get("t_max"), options.get("max_step"),
+                         options.get("step", "1 ms"))
+    force, specs, rtol, atol = c.force, c.specs, c.rtol, c.atol
+    t_max_s, max_step_s, step_s = c.t_max, c.max_step, c.step
     problem = lowering.batch_problem(force, specs, method, rtol, atol, max_steps, t_max_s,
                                      max_step_s, step_s)
     names = tuple(e.name for e in specs)
