@@ -1203,6 +1203,21 @@ _NEEDS_SINGLE = 1  #: a target whose search must be run by AimProblem itself
 
 
 @jit
+def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
+    """Verify the answer ``angle`` (:func:`_verify`); if its verified miss meets
+    ``tolerance``, write (angle, its result slots, the error estimate) into ``out`` and
+    return True, else False (the single solver returns it flagged)."""
+    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+    if abs(scratch[_MISS]) + err > tolerance:
+        return False
+    out[0] = angle
+    for k in range(lay.N_RESULT):
+        out[1 + k] = scratch[lay.A_RESULT + k]
+    out[1 + lay.N_RESULT] = err
+    return True
+
+
+@jit
 def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out, lofted_out):
     """``AimProblem.angles(branch="both")`` for one target, step by step on one
     workspace (the budget and the first step carry over from the flat search to the
@@ -1218,13 +1233,8 @@ def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out
     miss = scratch[_MISS]
     if code != inv.INV_OK or abs(miss) > max(100.0 * tolerance, _JUMP_MISS):
         return _NEEDS_SINGLE
-    err = _verify(flat, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
-    if abs(scratch[_MISS]) + err > tolerance:
+    if not _verified_into(flat, speed, tolerance, static, index, scratch, iout, flat_out):
         return _NEEDS_SINGLE  # the single solver flags it
-    flat_out[0] = flat
-    for k in range(lay.N_RESULT):
-        flat_out[1 + k] = scratch[lay.A_RESULT + k]
-    flat_out[1 + lay.N_RESULT] = err
     limit = inv.ANGLE_LIMIT
     scratch[_XTOL] = 1e-10
     code, top, best = _best_reach(flat, limit, inv.VARY_ANGLE, speed, static, index, scratch,
@@ -1254,13 +1264,8 @@ def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out
             return _NEEDS_SINGLE
         if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
             return 0  # closed on a jump: no lofted solution
-    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
-    if abs(scratch[_MISS]) + err > tolerance:
+    if not _verified_into(angle, speed, tolerance, static, index, scratch, iout, lofted_out):
         return _NEEDS_SINGLE  # the single solver flags it
-    lofted_out[0] = angle
-    for k in range(lay.N_RESULT):
-        lofted_out[1 + k] = scratch[lay.A_RESULT + k]
-    lofted_out[1 + lay.N_RESULT] = err
     return 0
 
 
