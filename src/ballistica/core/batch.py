@@ -57,6 +57,20 @@ def chunk_bounds(n, n_threads):
     return bounds
 
 
+@jit
+def _chunk_workspace(static, index, cap, cap_ev):
+    """One thread's buffers for flying rows of the packed problem one after another: the
+    output (``cap`` samples, ``cap_ev`` events, no dense coefficients) and work views,
+    with the method and controls views."""
+    n_ev = index[I_EVENTS]
+    out = np.empty(lay.output_size(cap, cap_ev, False))
+    iout = np.zeros(N_STATS + cap_ev, dtype=np.int64)
+    work = np.empty(lay.work_size(index[I_N_TOTAL], n_ev))
+    return (lay.output_view(out, iout, cap, cap_ev, False),
+            lay.work_view(work, index[I_N_TOTAL], n_ev), lay.method_view(static, index),
+            lay.controls_view(static, index))
+
+
 @numba.njit(parallel=True, cache=True, nogil=True, error_model="numpy")
 def fly_many(static, index, rows, n_threads, output):
     """Fly flight i from rows.starts[i] = [t0 | y0] with the parameter slots
@@ -79,13 +93,7 @@ def fly_many(static, index, rows, n_threads, output):
     cap, cap_ev = index[I_CAPACITY], index[I_EVENT_CAPACITY]
     bounds = chunk_bounds(n_flights, n_threads)
     for c in numba.prange(bounds.shape[0] - 1):
-        out = np.empty(lay.output_size(cap, cap_ev, False))
-        iout = np.zeros(N_STATS + cap_ev, dtype=np.int64)
-        work = np.empty(lay.work_size(index[I_N_TOTAL], n_ev))
-        flight = lay.output_view(out, iout, cap, cap_ev, False)
-        work_v = lay.work_view(work, index[I_N_TOTAL], n_ev)
-        method = lay.method_view(static, index)
-        controls = lay.controls_view(static, index)
+        flight, work_v, method, controls = _chunk_workspace(static, index, cap, cap_ev)
         for i in range(bounds[c], bounds[c + 1]):
             prob = row_problem(static, index, starts[i], params, events, i)
             code = integrate_views(prob, method, controls, flight, work_v)
@@ -263,7 +271,6 @@ def closest_approach_many(static, index, rows, n_threads, closest):
         closest.steps
     out_t, out_d = closest.t, closest.d
     n_flights = starts.shape[0]
-    n_ev = index[I_EVENTS]
     cap_ev = index[I_EVENT_CAPACITY]
     bounds = chunk_bounds(n_flights, n_threads)
     shared_point = 1 if points.shape[0] == 1 else 0
@@ -271,13 +278,7 @@ def closest_approach_many(static, index, rows, n_threads, closest):
         cap = 2
         for i in range(bounds[c], bounds[c + 1]):
             cap = max(cap, accepted[i] + 2)
-        out = np.empty(lay.output_size(cap, cap_ev, False))
-        iout = np.zeros(N_STATS + cap_ev, dtype=np.int64)
-        work = np.empty(lay.work_size(index[I_N_TOTAL], n_ev))
-        output = lay.output_view(out, iout, cap, cap_ev, False)
-        work_v = lay.work_view(work, index[I_N_TOTAL], n_ev)
-        method = lay.method_view(static, index)
-        controls = lay.controls_view(static, index)
+        output, work_v, method, controls = _chunk_workspace(static, index, cap, cap_ev)
         for i in range(bounds[c], bounds[c + 1]):
             prob = row_problem(static, index, starts[i], params, events, i)
             code = integrate_views(prob, method, controls, output, work_v)
