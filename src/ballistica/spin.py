@@ -29,7 +29,7 @@ from .drag import Validity
 from .environment import EARTH_ROTATION_RATE, EarthRotation
 from .errors import InputError
 from .io import tables as table_io
-from .launch import SPIN_AXES, Spin
+from .launch import SPIN_AXES, Spin, _Frozen, _set
 from .units import QuantityLike, to_si
 
 __all__ = [
@@ -37,17 +37,6 @@ __all__ = [
     "lift_table", "lift_from_spec", "SpinDrag", "SpinDecay", "EarthRotation",
     "EARTH_ROTATION_RATE",
 ]
-
-class _Frozen:
-    __slots__ = ()
-
-    def __setattr__(self, key: str, value: Any) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable")
-
-
-def _set(obj: Any, **values: Any) -> None:
-    for key, value in values.items():
-        object.__setattr__(obj, key, value)
 
 
 # ----------------------------------------------------------------------------- lift
