@@ -17,6 +17,7 @@ from . import drag as drag_models
 from . import spin as spin_models
 from .errors import InputError
 from .units import Q_, QuantityLike, to_si
+from .values import draft_of, thaw
 
 __all__ = ["Body", "BodySI"]
 
@@ -72,20 +73,22 @@ class Body:
         d = _positive(diameter, "length", "body.diameter")
         a = math.pi * d * d / 4.0 if area is None else _positive(area, "area", "body.area")
         model, bc = _drag_model(drag, ballistic_coefficient, form_factor, m, d, a)
-        object.__setattr__(self, "_si", tuple.__new__(BodySI, (m, d, a)))  # (fast NamedTuple)
-        object.__setattr__(self, "_drag", model)
-        object.__setattr__(self, "_bc", bc)
-        object.__setattr__(self, "_lift", spin_models.lift_from_spec(lift, "body.lift"))
+        lift_model = spin_models.lift_from_spec(lift, "body.lift")
         if spin_drag is not None and not isinstance(spin_drag, spin_models.SpinDrag):
             raise InputError("body.spin_drag", spin_drag, "a SpinDrag")
         if spin_decay is not None and not isinstance(spin_decay, spin_models.SpinDecay):
             raise InputError("body.spin_decay", spin_decay, "a SpinDecay")
-        object.__setattr__(self, "_spin_drag", spin_drag or spin_models.NO_SPIN_DRAG)
-        object.__setattr__(self, "_spin_decay", spin_decay or spin_models.NO_SPIN_DECAY)
-        object.__setattr__(self, "_name", name)
-        object.__setattr__(self, "_source", source)
-        object.__setattr__(self, "_hash", hash((self._si, self._drag, self._lift, self._spin_drag,
-                                                self._spin_decay)))  # immutable: once
+        thaw(self, _BodyDraft)  # filled by plain assignments, then frozen (values.py)
+        self._si = si = tuple.__new__(BodySI, (m, d, a))  # (fast NamedTuple)
+        self._drag = model
+        self._bc = bc
+        self._lift = lift_model
+        self._spin_drag = spin_drag = spin_drag or spin_models.NO_SPIN_DRAG
+        self._spin_decay = spin_decay = spin_decay or spin_models.NO_SPIN_DECAY
+        self._name = name
+        self._source = source
+        self._hash = hash((si, model, lift_model, spin_drag, spin_decay))  # immutable: once
+        self.__class__ = Body
 
     @classmethod
     def from_ballistic_coefficient(cls, ballistic_coefficient: QuantityLike, mass: QuantityLike,
@@ -191,6 +194,9 @@ class Body:
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("Body is immutable; use .replace(...)")
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        raise TypeError("Body is a final value object; it cannot be subclassed")
+
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Body) and (
             (other._si, other._drag, other._lift, other._spin_drag, other._spin_decay)
@@ -201,6 +207,9 @@ class Body:
 
     def __repr__(self) -> str:
         return f"Body<{self.describe()}>"
+
+
+_BodyDraft = draft_of(Body)
 
 
 def _drag_model(drag: Any, bc: Any, form_factor: Any, mass: float, diameter: float,

@@ -10,7 +10,7 @@ relative to it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -21,6 +21,7 @@ from .core.lift import EARTH_ROTATION_RATE as _EARTH_RATE, earth_rotation_vector
 from .errors import InputError
 from .limits import check_gravity
 from .units import Q_, QuantityLike, to_si, to_si_vector
+from .values import frozen_value
 
 __all__ = ["Air", "Environment", "STANDARD_GRAVITY", "EarthRotation", "EARTH_ROTATION_RATE",
            "environment_from"]
@@ -38,7 +39,7 @@ class AirSI(NamedTuple):
     temperature_offset: float  # K (ISA)
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Air:
     """Properties of the air: a frozen value object.
 
@@ -67,8 +68,8 @@ class Air:
                 if value <= 0.0:
                     raise InputError(f"environment.air.{name}", given,
                                      f"a {name.replace('_', ' ')} > 0")
-        object.__setattr__(self, "_si", tuple.__new__(AirSI, (False, rho, mu, a, 0.0, 0.0)))
-        object.__setattr__(self, "_label", "")  # written by describe() (formatting is slow)
+        self._si = tuple.__new__(AirSI, (False, rho, mu, a, 0.0, 0.0))
+        self._label = ""  # written by describe() (formatting is slow)
 
     @classmethod
     def isa(cls, altitude: QuantityLike = "0 m", temperature_offset: QuantityLike = "0 K",
@@ -201,7 +202,7 @@ class EnvironmentSI(NamedTuple):
     wind: tuple[float, float, float]
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Environment:
     """Gravity, air (None for a vacuum), wind and, if asked for, Earth's rotation (an
     :class:`EarthRotation`: Coriolis and centrifugal accelerations; off by default): a
@@ -231,16 +232,14 @@ class Environment:
         if isinstance(air, str):
             if air != "isa":
                 raise InputError("environment.air", air, "an Air object, 'isa' or None (vacuum)")
-            air = Air.isa()
-            object.__setattr__(self, "air", air)
+            air = self.air = Air.isa()
         if air is not None and not isinstance(air, Air):
             raise InputError("environment.air", air, "an Air object, 'isa' or None (vacuum)")
         w = (0.0, 0.0, 0.0) if wind is None else tuple(
             float(v) for v in to_si_vector(wind, "speed", "environment.wind"))
         if isinstance(wind, list):
-            object.__setattr__(self, "wind", tuple(wind))
-        si = tuple.__new__(EnvironmentSI, (g, None if air is None else air.to_si(), w))
-        object.__setattr__(self, "_si", si)
+            self.wind = tuple(wind)
+        self._si = tuple.__new__(EnvironmentSI, (g, None if air is None else air.to_si(), w))
 
     @classmethod
     def vacuum(cls, gravity: QuantityLike = "9.80665 m/s^2") -> "Environment":

@@ -12,7 +12,7 @@ function crosses zero in its direction, is located on the dense output to about
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import numpy as np
@@ -20,6 +20,7 @@ import numpy as np
 from . import limits
 from .errors import InputError
 from .units import QuantityLike, to_si, to_si_vector
+from .values import frozen_value
 
 __all__ = ["Event", "Ground", "CrossesPlane", "Apex", "HitsSphere", "Threshold", "AtTime",
            "Direction"]
@@ -64,7 +65,7 @@ class Event:
         raise NotImplementedError
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Ground(Event):
     """The projectile comes down to ``height`` (default 0 m): y falls through h."""
 
@@ -74,7 +75,7 @@ class Ground(Event):
     _h: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_h", to_si(self.height, "length", f"{self.name}.height"))
+        self._h = to_si(self.height, "length", f"{self.name}.height")
 
     @property
     def height_m(self) -> float:
@@ -85,7 +86,7 @@ class Ground(Event):
         return f"comes down to y = {self._h:g} m"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class CrossesPlane(Event):
     """The projectile crosses a plane: give one of ``x=``, ``y=``, ``z=`` for the planes
     x = d (the seed's net: x >= d), y = h or z = c; or ``normal`` and ``point`` for
@@ -116,8 +117,8 @@ class CrossesPlane(Event):
                 raise InputError(f"{self.name}.normal", self.normal,
                                  "either one of x=, y=, z= or both normal= and point=")
             normal, n = limits.unit_normal(self.normal, f"{self.name}.normal")
-            object.__setattr__(self, "normal", normal)  # hashable (fly caches)
-            object.__setattr__(self, "point", limits.components(self.point, f"{self.name}.point"))
+            self.normal = normal  # hashable (fly caches)
+            self.point = limits.components(self.point, f"{self.name}.point")
             p = to_si_vector(self.point, "length", f"{self.name}.point")
             c = float(n @ p)
         elif len(given) == 1:
@@ -127,9 +128,9 @@ class CrossesPlane(Event):
         else:
             raise InputError(self.name, [a for a, _ in given] or None,
                              "exactly one of x=, y=, z= (or normal= with point=)")
-        object.__setattr__(self, "_n", n if isinstance(n, tuple) else tuple(float(v) for v in n))
-        object.__setattr__(self, "_c", c)
-        object.__setattr__(self, "_dir", _direction(self.direction, self.name))
+        self._n = n if isinstance(n, tuple) else tuple(float(v) for v in n)
+        self._c = c
+        self._dir = _direction(self.direction, self.name)
 
     @property
     def unit_normal(self) -> tuple[float, float, float]:
@@ -153,7 +154,7 @@ class CrossesPlane(Event):
         return f"crosses the plane n.r = {self._c:g} m, n = {n}"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Apex(Event):
     """The highest point: v_y falls through 0 (recorded, not terminal, by default)."""
 
@@ -164,7 +165,7 @@ class Apex(Event):
         return "apex (v_y = 0)"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class HitsSphere(Event):
     """The projectile's centre enters a sphere (the seed's apple): |r - c| falls
     through the radius.  Add the projectile's own radius to ``radius`` to detect
@@ -180,12 +181,12 @@ class HitsSphere(Event):
     def __post_init__(self) -> None:
         c = to_si_vector(self.center, "length", f"{self.name}.center")
         if isinstance(self.center, list):
-            object.__setattr__(self, "center", tuple(self.center))  # hashable (fly caches)
+            self.center = tuple(self.center)  # hashable (fly caches)
         r = to_si(self.radius, "length", f"{self.name}.radius")
         if r <= 0.0:
             raise InputError(f"{self.name}.radius", self.radius, "a radius > 0 m")
-        object.__setattr__(self, "_c", tuple(float(v) for v in c))
-        object.__setattr__(self, "_r", r)
+        self._c = tuple(float(v) for v in c)
+        self._r = r
 
     @property
     def center_m(self) -> tuple[float, float, float]:
@@ -199,7 +200,7 @@ class HitsSphere(Event):
         return f"enters the sphere of radius {self._r:g} m at {self._c} m"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Threshold(Event):
     """A state variable passes a value: the seed's Greater Equal Threshold block.
 
@@ -220,10 +221,9 @@ class Threshold(Event):
         if self.variable not in _UNIT_OF:
             raise InputError("threshold.variable", self.variable, "one of " + ", ".join(_UNIT_OF))
         if not self.name:
-            object.__setattr__(self, "name", f"threshold_{self.variable}")
-        object.__setattr__(self, "_v", to_si(self.value, _UNIT_OF[self.variable],
-                                             f"{self.name}.value"))
-        object.__setattr__(self, "_dir", _direction(self.direction, self.name))
+            self.name = f"threshold_{self.variable}"
+        self._v = to_si(self.value, _UNIT_OF[self.variable], f"{self.name}.value")
+        self._dir = _direction(self.direction, self.name)
 
     @property
     def value_si(self) -> float:
@@ -240,7 +240,7 @@ class Threshold(Event):
         return f"{self.variable} {arrow} {self._v:g}"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class AtTime(Event):
     """Stop (or record) at time ``t`` after launch."""
 
@@ -250,7 +250,7 @@ class AtTime(Event):
     _t: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_t", to_si(self.t, "time", f"{self.name}.t"))
+        self._t = to_si(self.t, "time", f"{self.name}.t")
 
     @property
     def t_s(self) -> float:

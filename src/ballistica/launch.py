@@ -11,7 +11,7 @@ The launch velocity is Eqs. (4)-(5) of the seed, rotated by the azimuth:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -19,6 +19,7 @@ import pint
 
 from .errors import InputError
 from .units import Q_, QuantityLike, to_si, to_si_vector
+from .values import frozen_value
 
 __all__ = ["Launch", "LaunchSI", "Spin", "SPIN_AXES"]
 
@@ -184,7 +185,7 @@ class Spin(_Frozen):
         return f"Spin<{self.describe()}>"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Launch:
     """Initial conditions of a flight: a frozen value object.
 
@@ -227,7 +228,7 @@ class Launch:
         speed, angle, height, position, azimuth = (self.speed, self.angle, self.height,
                                                    self.position, self.azimuth)
         if self.spin is not None:
-            object.__setattr__(self, "spin", Spin.from_spec(self.spin, "launch.spin"))
+            self.spin = Spin.from_spec(self.spin, "launch.spin")
         v = to_si(speed, "speed", "launch.speed")
         check_speed(v, "launch.speed", speed)
         theta = check_angle(to_si(angle, "angle", "launch.angle"), "launch.angle", angle)
@@ -240,13 +241,12 @@ class Launch:
         if position is not None:
             x0, y0, z0 = to_si_vector(position, "length", "launch.position")
             if isinstance(position, list):
-                object.__setattr__(self, "position", tuple(position))
+                self.position = tuple(position)
         else:
             x0, z0 = 0.0, 0.0
             y0 = 0.0 if height is None else to_si(height, "length", "launch.height")
         # tuple.__new__: the NamedTuple without the Python frame of its generated __new__
-        object.__setattr__(self, "_si", tuple.__new__(LaunchSI, (v, theta, psi, float(x0),
-                                                                 float(y0), float(z0))))
+        self._si = tuple.__new__(LaunchSI, (v, theta, psi, float(x0), float(y0), float(z0)))
 
     @classmethod
     def from_si(cls, speed: float, angle: float, x0: float = 0.0, y0: float = 0.0,

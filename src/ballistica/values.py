@@ -1,0 +1,107 @@
+"""Frozen value objects that are quick to build.
+
+Ballistica's inputs (:class:`~ballistica.launch.Launch`, :class:`~ballistica.environment.Air`,
+:class:`~ballistica.environment.Environment`, the event specs, :class:`~ballistica.body.Body`)
+are immutable: their ``__setattr__`` refuses every write.  Filling the slots of such an
+object through ``object.__setattr__(self, name, value)``, as a frozen dataclass's
+generated ``__init__`` does, costs about 0.12 us per field in CPython 3.11 (the call goes
+through a slot wrapper that packs its arguments in a tuple); with ten or so fields per
+object and five objects per flight, that was a quarter of the time of ``fly`` with every
+object built from strings.
+
+The objects here are built on a **draft**: a twin class with the same slots, the same
+methods and Python's ordinary ``__setattr__``.  The constructor turns the new instance
+into its draft (one ``__class__`` write), fills and checks the fields with plain
+assignments (``self._si = ...`` inside ``__post_init__``), then turns it back into the
+frozen class.  Instances of the draft never escape a constructor: a constructor that
+raises leaves its half-built object unreachable.  Nothing else changes: the class is a
+``dataclasses.dataclass(frozen=True, slots=True)`` (fields, ``repr``, ``==``, hash,
+:func:`dataclasses.replace`, pickling, ``FrozenInstanceError`` on a write), and its
+``__init__`` has the signature the dataclass would generate.
+
+The classes are final: a subclass would be built by its base's draft (and come out as
+the base class), so subclassing one raises ``TypeError``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+from typing import Any, Callable, TypeVar
+
+__all__ = ["frozen_value", "draft_of", "thaw"]
+
+T = TypeVar("T", bound=type)
+
+_SET = object.__setattr__
+#: class attributes a draft does not copy: the freezing methods, and what ``type`` makes
+_NOT_COPIED = frozenset({"__setattr__", "__delattr__", "__dict__", "__weakref__", "__slots__",
+                         "__init_subclass__"})
+
+
+def draft_of(cls: type) -> type:
+    """The mutable twin of the slotted class ``cls``: the same bases, slot names (so an
+    instance can switch between the two by a ``__class__`` write), methods and
+    properties, and the ordinary ``__setattr__``."""
+    slots = cls.__dict__.get("__slots__")
+    if not isinstance(slots, tuple) or "__dict__" in slots:
+        raise TypeError(f"{cls.__name__} needs a tuple of __slots__ (and no __dict__) for a draft")
+    namespace = {key: value for key, value in cls.__dict__.items()
+                 if key not in _NOT_COPIED and not isinstance(value, types.MemberDescriptorType)}
+    namespace["__slots__"] = slots
+    draft = type(cls.__name__, cls.__bases__, namespace)
+    draft.__qualname__ = cls.__qualname__ + " (draft)"
+    return draft
+
+
+def thaw(obj: Any, draft: type) -> None:
+    """Turn ``obj``, a fresh instance of a frozen class, into its ``draft`` (see
+    :func:`draft_of`): its slots can then be assigned; assign ``obj.__class__`` back
+    when done."""
+    _SET(obj, "__class__", draft)
+
+
+def _final(cls: type) -> Callable[..., None]:
+    def __init_subclass__(subclass: type, **kwargs: Any) -> None:
+        raise TypeError(f"{cls.__name__} is a final value object; it cannot be subclassed")
+
+    return classmethod(__init_subclass__)  # type: ignore[return-value]
+
+
+def frozen_value(cls: T) -> T:
+    """``@dataclass(frozen=True, slots=True)``, with an ``__init__`` that fills a draft
+    (module docstring).  ``__post_init__``, if any, runs on the draft and may assign
+    fields (``self._si = ...``).  Fields take plain defaults (no ``default_factory``,
+    no keyword-only fields)."""
+    cls = dataclasses.dataclass(frozen=True, slots=True)(cls)
+    fields = [f for f in dataclasses.fields(cls) if f.init]
+    for f in fields:
+        if f.default_factory is not dataclasses.MISSING or f.kw_only:
+            raise TypeError(f"{cls.__name__}.{f.name}: frozen_value takes plain defaults only")
+    draft = draft_of(cls)
+    namespace: dict[str, Any] = {"_thaw": _SET, "_draft": draft, "_cls": cls}
+    params = []
+    for f in fields:
+        if f.default is dataclasses.MISSING:
+            params.append(f.name)
+        else:
+            namespace[f"_default_{f.name}"] = f.default
+            params.append(f"{f.name}=_default_{f.name}")
+    body = [f"    self.{f.name} = {f.name}" for f in fields]
+    if hasattr(cls, "__post_init__"):
+        body.append("    self.__post_init__()")
+    # The source is built from the class's own field names (identifiers, checked by
+    # dataclasses), never from user input, as dataclasses builds its __init__.
+    source = (f"def __init__(self, {', '.join(params)}):\n"
+              "    _thaw(self, '__class__', _draft)\n"
+              + "\n".join(body) + "\n"
+              "    self.__class__ = _cls\n")
+    exec(source, namespace)  # noqa: S102
+    init = namespace["__init__"]
+    init.__qualname__ = f"{cls.__qualname__}.__init__"
+    init.__code__ = init.__code__.replace(co_qualname=init.__qualname__)
+    init.__module__ = cls.__module__
+    init.__doc__ = cls.__init__.__doc__
+    cls.__init__ = init  # type: ignore[misc]
+    cls.__init_subclass__ = _final(cls)  # type: ignore[assignment]
+    return cls
