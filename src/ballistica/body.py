@@ -87,7 +87,9 @@ class Body:
         self._spin_decay = spin_decay = spin_decay or spin_models.NO_SPIN_DECAY
         self._name = name
         self._source = source
-        self._hash = hash((si, model, lift_model, spin_drag, spin_decay))  # immutable: once
+        # equal bodies have equal SI values and drag models (__eq__): those two make the
+        # hash (the spin models' hashes are Python calls; immutable: hashed once)
+        self._hash = hash((si, model))
         self.__class__ = Body
 
     @classmethod
@@ -215,6 +217,9 @@ _BodyDraft = draft_of(Body)
 def _drag_model(drag: Any, bc: Any, form_factor: Any, mass: float, diameter: float,
                 area: float) -> tuple[drag_models.DragModel, Any]:
     """The body's drag model and its BC in SI (or None), refusing a bare standard function."""
+    if bc is None and form_factor is None and isinstance(drag, drag_models.DragModel) and not (
+            isinstance(drag, drag_models.CdTable) and drag.is_standard and not drag.scale_given):
+        return drag, None  # a model as it is (what the general path below returns for it)
     if bc is not None and form_factor is not None:
         raise InputError("body.form_factor", form_factor,
                          "either ballistic_coefficient or form_factor, not both")

@@ -309,7 +309,8 @@ class CdTable(DragModel):
     against a standard drag function).
     """
 
-    __slots__ = ("_data", "_scale", "_extrapolation", "_core", "_hash_key", "_scale_given")
+    __slots__ = ("_data", "_scale", "_extrapolation", "_core", "_hash_key", "_hash",
+                 "_scale_given")
 
     def __init__(self, cd: Sequence[float], reynolds: Sequence[float] | None = None,
                  mach: Sequence[float] | None = None, *, name: str = "table", source: str = "",
@@ -340,6 +341,7 @@ class CdTable(DragModel):
         object.__setattr__(self, "_core", core)
         object.__setattr__(self, "_hash_key", (data.variable, data.x.tobytes(), data.cd.tobytes(),
                                                self._scale, extrapolation))
+        object.__setattr__(self, "_hash", hash(self._hash_key))  # immutable: once
 
     @classmethod
     def from_data(cls, data: "table_io.TableData", scale: float | None = None,
@@ -443,10 +445,10 @@ class CdTable(DragModel):
         return self._hash_key
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, CdTable) and other._key() == self._key()
+        return other is self or (isinstance(other, CdTable) and other._hash_key == self._hash_key)
 
     def __hash__(self) -> int:
-        return hash(self._key())
+        return self._hash
 
     def __repr__(self) -> str:
         return f"CdTable<{self.describe()}>"
@@ -467,10 +469,14 @@ def table(name: str, *, scale: float | None = None, extrapolation: str = "clamp"
     replica model curve), 'soccer-ball', or a standard drag function 'g1', 'g2', 'g5', 'g6',
     'g7', 'g8', 'gi', 'gs', 'ra4'.  A standard function needs a form factor (``scale``) or,
     through :class:`~ballistica.body.Body`, a ballistic coefficient."""
-    names = table_names()
-    if name not in names:
-        raise InputError("drag.table", name, "one of " + ", ".join(repr(n) for n in names))
+    if type(name) is not str or name not in _TABLE_NAMES:
+        names = table_names()
+        if name not in names:
+            raise InputError("drag.table", name, "one of " + ", ".join(repr(n) for n in names))
     return _packaged(name, scale, extrapolation)
+
+
+_TABLE_NAMES = frozenset(table_names())  #: the packaged tables (fixed at import)
 
 
 @lru_cache(maxsize=64)

@@ -24,6 +24,7 @@ from .values import frozen_value
 __all__ = ["Launch", "LaunchSI", "Spin", "SPIN_AXES"]
 
 _HALF_PI = math.pi / 2.0
+_TWO_PI = 2.0 * math.pi
 _ANGLE_SLACK = 1e-12  # rad: "90 deg" converted through pint may round by an ulp
 
 
@@ -225,28 +226,34 @@ class Launch:
     _si: LaunchSI = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        # Runs on the mutable draft (values.frozen_value); every check that passes
+        # costs one comparison here, the checks' own functions word the errors.
         speed, angle, height, position, azimuth = (self.speed, self.angle, self.height,
                                                    self.position, self.azimuth)
         if self.spin is not None:
             self.spin = Spin.from_spec(self.spin, "launch.spin")
-        v = to_si(speed, "speed", "launch.speed")
-        check_speed(v, "launch.speed", speed)
-        theta = check_angle(to_si(angle, "angle", "launch.angle"), "launch.angle", angle)
+        v = to_si(speed, "speed", "launch.speed")  # finite (to_si refuses inf and nan)
+        if not v >= 0.0:
+            check_speed(v, "launch.speed", speed)
+        theta = to_si(angle, "angle", "launch.angle")
+        if not -_HALF_PI <= theta <= _HALF_PI:
+            theta = check_angle(theta, "launch.angle", angle)
         psi = to_si(azimuth, "angle", "launch.azimuth")
-        if not (-2 * math.pi <= psi <= 2 * math.pi):
+        if not -_TWO_PI <= psi <= _TWO_PI:
             raise InputError("launch.azimuth", azimuth, "an azimuth between -360 deg and 360 deg")
-        if position is not None and height is not None:
-            raise InputError("launch.height", height, "either height or position, not both",
-                             "position already sets the height")
-        if position is not None:
+        if position is None:
+            y0 = 0.0 if height is None else to_si(height, "length", "launch.height")
+            si = (v, theta, psi, 0.0, y0, 0.0)
+        else:
+            if height is not None:
+                raise InputError("launch.height", height, "either height or position, not both",
+                                 "position already sets the height")
             x0, y0, z0 = to_si_vector(position, "length", "launch.position")
             if isinstance(position, list):
                 self.position = tuple(position)
-        else:
-            x0, z0 = 0.0, 0.0
-            y0 = 0.0 if height is None else to_si(height, "length", "launch.height")
+            si = (v, theta, psi, float(x0), float(y0), float(z0))
         # tuple.__new__: the NamedTuple without the Python frame of its generated __new__
-        self._si = tuple.__new__(LaunchSI, (v, theta, psi, float(x0), float(y0), float(z0)))
+        self._si = tuple.__new__(LaunchSI, si)
 
     @classmethod
     def from_si(cls, speed: float, angle: float, x0: float = 0.0, y0: float = 0.0,

@@ -170,25 +170,29 @@ def _is_angle_unit(name: str) -> bool:
 
 def to_si(value: Any, dimension: str, field: str) -> float:
     """Convert a scalar quantity-like ``value`` to a finite SI float."""
-    if isinstance(value, str):
-        si = _SI_OF_STRING.get((value, dimension))
+    if type(value) is str:
+        si = _SI_OF_STRING[dimension].get(value)
         return _string_to_si(value, dimension, field) if si is None else si
     return _quantity_to_si(value, dimension, field)
 
 
-#: (string, dimension) -> its SI float, for the strings that converted (strings are
-#: immutable and repeat: the same "30 m/s" in a loop; parsing one costs ~20 us).  The
-#: field is not part of the key: it only names the field in an error, and a string
-#: that fails is never stored, so it fails again, naming the field of that call.
-_SI_OF_STRING: dict[tuple[str, str], float] = {}
-_SI_OF_STRING_SIZE = 4096  # the oldest entry goes first when full
+#: dimension -> {string: its SI float}, for the strings that converted (strings are
+#: immutable and repeat: the same "30 m/s" in a loop; parsing one costs ~20 us).  A
+#: dictionary per dimension: the lookup builds no key tuple.  The field is not part of
+#: the key: it only names the field in an error, and a string that fails is never
+#: stored, so it fails again, naming the field of that call.
+_SI_OF_STRING: dict[str, dict[str, float]] = {name: {} for name in DIMENSIONS}
+_SI_OF_STRING_SIZE = 4096  # strings kept per dimension; the oldest goes first when full
+_SI_OF_STRING_LENGTH = 256  # longer strings are converted each time, never kept
 
 
 def _string_to_si(value: str, dimension: str, field: str) -> float:
     si = _quantity_to_si(value, dimension, field)
-    if len(_SI_OF_STRING) >= _SI_OF_STRING_SIZE:
-        del _SI_OF_STRING[next(iter(_SI_OF_STRING))]
-    _SI_OF_STRING[(value, dimension)] = si
+    if len(value) <= _SI_OF_STRING_LENGTH:
+        cache = _SI_OF_STRING[dimension]
+        if len(cache) >= _SI_OF_STRING_SIZE:
+            del cache[next(iter(cache))]
+        cache[value] = si
     return si
 
 
