@@ -17,7 +17,7 @@ from . import drag as drag_models
 from . import spin as spin_models
 from .errors import InputError
 from .units import Q_, QuantityLike, to_si
-from .values import draft_of, thaw
+from .values import draft_of, set_class
 
 __all__ = ["Body", "BodySI"]
 
@@ -69,16 +69,20 @@ class Body:
                  ballistic_coefficient: Any = None, form_factor: float | None = None,
                  lift: Any = None, spin_drag: "spin_models.SpinDrag | None" = None,
                  spin_decay: "spin_models.SpinDecay | None" = None):
-        m = _positive(mass, "mass", "body.mass")
-        d = _positive(diameter, "length", "body.diameter")
+        m = to_si(mass, "mass", "body.mass")
+        if not m > 0.0:
+            _positive(mass, "mass", "body.mass")  # raises, naming the field
+        d = to_si(diameter, "length", "body.diameter")
+        if not d > 0.0:
+            _positive(diameter, "length", "body.diameter")
         a = math.pi * d * d / 4.0 if area is None else _positive(area, "area", "body.area")
         model, bc = _drag_model(drag, ballistic_coefficient, form_factor, m, d, a)
-        lift_model = spin_models.lift_from_spec(lift, "body.lift")
+        lift_model = _NO_LIFT if lift is None else spin_models.lift_from_spec(lift, "body.lift")
         if spin_drag is not None and not isinstance(spin_drag, spin_models.SpinDrag):
             raise InputError("body.spin_drag", spin_drag, "a SpinDrag")
         if spin_decay is not None and not isinstance(spin_decay, spin_models.SpinDecay):
             raise InputError("body.spin_decay", spin_decay, "a SpinDecay")
-        thaw(self, _BodyDraft)  # filled by plain assignments, then frozen (values.py)
+        set_class(self, _BodyDraft)  # filled by plain assignments, then frozen (values.py)
         self._si = si = tuple.__new__(BodySI, (m, d, a))  # (fast NamedTuple)
         self._drag = model
         self._bc = bc
@@ -212,6 +216,7 @@ class Body:
 
 
 _BodyDraft = draft_of(Body)
+_NO_LIFT = spin_models.lift_from_spec(None)
 
 
 def _drag_model(drag: Any, bc: Any, form_factor: Any, mass: float, diameter: float,

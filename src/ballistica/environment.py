@@ -19,7 +19,7 @@ import pint
 from .core import atmosphere as atm
 from .core.lift import EARTH_ROTATION_RATE as _EARTH_RATE, earth_rotation_vector
 from .errors import InputError
-from .limits import check_gravity
+from .limits import MAX_GRAVITY, MIN_GRAVITY, check_gravity
 from .units import Q_, QuantityLike, to_si, to_si_vector
 from .values import frozen_value
 
@@ -196,6 +196,9 @@ class EarthRotation:
         return f"EarthRotation<{self.describe()}>"
 
 
+_STILL = (0.0, 0.0, 0.0)  #: the wind of still air [m/s]
+
+
 class EnvironmentSI(NamedTuple):
     gravity: float
     air: AirSI | None
@@ -221,25 +224,31 @@ class Environment:
     _si: EnvironmentSI = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        gravity, air, wind = self.gravity, self.air, self.wind
-        if self.earth_rotation is not None and not isinstance(self.earth_rotation, EarthRotation):
-            raise InputError("environment.earth_rotation", self.earth_rotation,
+        # Runs on the mutable draft (values.frozen_value); a check that passes costs one
+        # comparison here, check_gravity words the error.
+        gravity, air, wind, earth = self.gravity, self.air, self.wind, self.earth_rotation
+        if earth is not None and not isinstance(earth, EarthRotation):
+            raise InputError("environment.earth_rotation", earth,
                              "an EarthRotation(latitude=..., bearing=...) or None")
-        g = check_gravity(to_si(gravity, "acceleration", "environment.gravity"),
-                          "environment.gravity", gravity)
+        g = to_si(gravity, "acceleration", "environment.gravity")
+        if not MIN_GRAVITY <= g <= MAX_GRAVITY:
+            check_gravity(g, "environment.gravity", gravity)
         if g <= 0.0:
             raise InputError("environment.gravity", gravity, "a gravitational acceleration > 0 m/s^2")
-        if isinstance(air, str):
-            if air != "isa":
+        if type(air) is not Air:
+            if isinstance(air, str):
+                if air != "isa":
+                    raise InputError("environment.air", air, "an Air object, 'isa' or None (vacuum)")
+                air = self.air = Air.isa()
+            if air is not None and not isinstance(air, Air):
                 raise InputError("environment.air", air, "an Air object, 'isa' or None (vacuum)")
-            air = self.air = Air.isa()
-        if air is not None and not isinstance(air, Air):
-            raise InputError("environment.air", air, "an Air object, 'isa' or None (vacuum)")
-        w = (0.0, 0.0, 0.0) if wind is None else tuple(
-            float(v) for v in to_si_vector(wind, "speed", "environment.wind"))
-        if isinstance(wind, list):
-            self.wind = tuple(wind)
-        self._si = tuple.__new__(EnvironmentSI, (g, None if air is None else air.to_si(), w))
+        if wind is None:
+            w = _STILL
+        else:
+            w = tuple(float(v) for v in to_si_vector(wind, "speed", "environment.wind"))
+            if isinstance(wind, list):
+                self.wind = tuple(wind)
+        self._si = tuple.__new__(EnvironmentSI, (g, None if air is None else air._si, w))
 
     @classmethod
     def vacuum(cls, gravity: QuantityLike = "9.80665 m/s^2") -> "Environment":

@@ -11,7 +11,7 @@ object built from strings.
 
 The objects here are built on a **draft**: a twin class with the same slots, the same
 methods and Python's ordinary ``__setattr__``.  The constructor turns the new instance
-into its draft (one ``__class__`` write), fills and checks the fields with plain
+into its draft (one ``__class__`` write, :data:`set_class`), fills and checks the fields with plain
 assignments (``self._si = ...`` inside ``__post_init__``), then turns it back into the
 frozen class.  Instances of the draft never escape a constructor: a constructor that
 raises leaves its half-built object unreachable.  Nothing else changes: the class is a
@@ -29,11 +29,13 @@ import dataclasses
 import types
 from typing import Any, Callable, TypeVar
 
-__all__ = ["frozen_value", "draft_of", "thaw"]
+__all__ = ["frozen_value", "draft_of", "set_class"]
 
 T = TypeVar("T", bound=type)
 
-_SET = object.__setattr__
+#: ``set_class(obj, cls)`` is ``obj.__class__ = cls`` past a frozen ``__setattr__`` (the
+#: descriptor's own setter: a little quicker than ``object.__setattr__``)
+set_class = object.__dict__["__class__"].__set__
 #: class attributes a draft does not copy: the freezing methods, and what ``type`` makes
 _NOT_COPIED = frozenset({"__setattr__", "__delattr__", "__dict__", "__weakref__", "__slots__",
                          "__init_subclass__"})
@@ -54,13 +56,6 @@ def draft_of(cls: type) -> type:
     return draft
 
 
-def thaw(obj: Any, draft: type) -> None:
-    """Turn ``obj``, a fresh instance of a frozen class, into its ``draft`` (see
-    :func:`draft_of`): its slots can then be assigned; assign ``obj.__class__`` back
-    when done."""
-    _SET(obj, "__class__", draft)
-
-
 def _final(cls: type) -> Callable[..., None]:
     def __init_subclass__(subclass: type, **kwargs: Any) -> None:
         raise TypeError(f"{cls.__name__} is a final value object; it cannot be subclassed")
@@ -79,7 +74,7 @@ def frozen_value(cls: T) -> T:
         if f.default_factory is not dataclasses.MISSING or f.kw_only:
             raise TypeError(f"{cls.__name__}.{f.name}: frozen_value takes plain defaults only")
     draft = draft_of(cls)
-    namespace: dict[str, Any] = {"_thaw": _SET, "_draft": draft, "_cls": cls}
+    namespace: dict[str, Any] = {"_set_class": set_class, "_draft": draft, "_cls": cls}
     params = []
     for f in fields:
         if f.default is dataclasses.MISSING:
@@ -93,7 +88,7 @@ def frozen_value(cls: T) -> T:
     # The source is built from the class's own field names (identifiers, checked by
     # dataclasses), never from user input, as dataclasses builds its __init__.
     source = (f"def __init__(self, {', '.join(params)}):\n"
-              "    _thaw(self, '__class__', _draft)\n"
+              "    _set_class(self, _draft)\n"
               + "\n".join(body) + "\n"
               "    self.__class__ = _cls\n")
     exec(source, namespace)  # noqa: S102
