@@ -14,7 +14,7 @@ import pickle
 import pytest
 
 import ballistica as bl
-from ballistica import units
+from ballistica import lowering, units
 from ballistica.errors import InputError
 from ballistica.units import Q_
 from ballistica.values import frozen_value
@@ -273,3 +273,38 @@ def test_errors_name_the_field_value_and_what_is_allowed(name, build, message):
             build()
         assert str(info.value) == message
         assert info.value.field == message.split(":")[0]
+
+
+EQUAL_EVENTS = [
+    (bl.Ground(height="0.5 m"), bl.Ground(height=Q_(50, "cm")), bl.Ground(height="0.6 m")),
+    (bl.CrossesPlane(x="12.25 m", name="net"), bl.CrossesPlane(x=Q_(1225, "cm"), name="net"),
+     bl.CrossesPlane(y="12.25 m", name="net")),
+    (bl.CrossesPlane(x="1 m", direction="up"), bl.CrossesPlane(x="1 m", direction="rising"),
+     bl.CrossesPlane(x="1 m", direction="falling")),
+    (bl.CrossesPlane(normal=(2, 0, 0), point=("1 m", "5 m", "0 m")), bl.CrossesPlane(x="1 m"),
+     bl.CrossesPlane(x="1 m", terminal=False)),
+    (bl.HitsSphere(center=["1 m", "2 m", "3 m"], radius="4 cm"),
+     bl.HitsSphere(center=("100 cm", "2 m", "3 m"), radius=Q_(0.04, "m")),
+     bl.HitsSphere(center=("1 m", "2 m", "3 m"), radius="5 cm")),
+    (bl.Threshold(variable="vy", value="-1 m/s", direction="down"),
+     bl.Threshold(variable="vy", value=Q_(-3.6, "km/h"), direction="falling"),
+     bl.Threshold(variable="vy", value="-1 m/s", direction="rising")),
+    (bl.AtTime(t="0.3 s"), bl.AtTime(t=Q_(300, "ms")), bl.AtTime(t="0.3 s", name="other")),
+]
+
+
+@pytest.mark.parametrize("a, b, other", EQUAL_EVENTS, ids=[type(e[0]).__name__ for e in EQUAL_EVENTS])
+def test_events_are_equal_when_their_si_values_are(a, b, other):
+    assert a == b and hash(a) == hash(b) and a.describe() == b.describe()
+    assert a != other
+    assert (lowering.event_row(a) == lowering.event_row(b)).all()  # the core sees the same
+
+
+def test_fly_with_events_equal_by_si_reports_each_under_its_name():
+    launch = bl.Launch(speed="30 m/s", angle="0 deg", height="2.5 m")
+    env = bl.Environment(gravity="9.81 m/s^2")
+    first = bl.fly(launch, None, env, (bl.CrossesPlane(x="12.25 m", name="net"),))
+    again = bl.fly(launch, None, env, (bl.CrossesPlane(x=Q_(1225, "cm"), name="net"),))
+    other = bl.fly(launch, None, env, (bl.CrossesPlane(x="12.25 m", name="line"),))
+    assert first.events["net"].t == again.events["net"].t == other.events["line"].t
+    assert "net" not in other.events

@@ -7,6 +7,12 @@ function crosses zero in its direction, is located on the dense output to about
 1e-13 s, and is reported in ``Trajectory.events`` under its ``name``.
 ``terminal=True`` stops the flight there; ``terminal=False`` only records it.
 
+Each spec is a frozen value object: its fields keep the values as given, and two specs
+are equal (and hash alike) when their kind, name, terminal flag and SI values are, as
+launches are: ``CrossesPlane(x="12.25 m") == CrossesPlane(x="1225 cm")``.  (Hashing the
+SI floats, not the quantities as given, keeps ``fly``'s setup cache cheap: a pint
+quantity hashes in about 13 us.)
+
 >>> until = [CrossesPlane(x="12.25 m"), Ground()]      # the net, then the court
 """
 
@@ -69,10 +75,10 @@ class Event:
 class Ground(Event):
     """The projectile comes down to ``height`` (default 0 m): y falls through h."""
 
-    height: QuantityLike = "0 m"
+    height: QuantityLike = field(default="0 m", compare=False)
     terminal: bool = True
     name: str = "ground"
-    _h: float = field(init=False, repr=False, compare=False)
+    _h: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._h = to_si(self.height, "length", f"{self.name}.height")
@@ -92,17 +98,18 @@ class CrossesPlane(Event):
     x = d (the seed's net: x >= d), y = h or z = c; or ``normal`` and ``point`` for
     any plane n . (r - p) = 0.  ``direction`` 'rising' means along the normal."""
 
-    x: QuantityLike | None = None
-    y: QuantityLike | None = None
-    z: QuantityLike | None = None
-    normal: tuple[float, float, float] | None = None
-    point: tuple[QuantityLike, QuantityLike, QuantityLike] | None = None
-    direction: Direction = "rising"
+    x: QuantityLike | None = field(default=None, compare=False)
+    y: QuantityLike | None = field(default=None, compare=False)
+    z: QuantityLike | None = field(default=None, compare=False)
+    normal: tuple[float, float, float] | None = field(default=None, compare=False)
+    point: tuple[QuantityLike, QuantityLike, QuantityLike] | None = field(default=None,
+                                                                          compare=False)
+    direction: Direction = field(default="rising", compare=False)
     terminal: bool = True
     name: str = "crosses_plane"
-    _n: tuple = field(init=False, repr=False, compare=False)
-    _c: float = field(init=False, repr=False, compare=False)
-    _dir: float = field(init=False, repr=False, compare=False)
+    _n: tuple = field(init=False, repr=False)
+    _c: float = field(init=False, repr=False)
+    _dir: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         given = []
@@ -171,12 +178,13 @@ class HitsSphere(Event):
     through the radius.  Add the projectile's own radius to ``radius`` to detect
     contact instead of centre entry."""
 
-    center: tuple[QuantityLike, QuantityLike, QuantityLike] = ("0 m", "0 m", "0 m")
-    radius: QuantityLike = "0.04 m"
+    center: tuple[QuantityLike, QuantityLike, QuantityLike] = field(
+        default=("0 m", "0 m", "0 m"), compare=False)
+    radius: QuantityLike = field(default="0.04 m", compare=False)
     terminal: bool = True
     name: str = "hits_sphere"
-    _c: tuple = field(init=False, repr=False, compare=False)
-    _r: float = field(init=False, repr=False, compare=False)
+    _c: tuple = field(init=False, repr=False)
+    _r: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         c = to_si_vector(self.center, "length", f"{self.name}.center")
@@ -210,12 +218,12 @@ class Threshold(Event):
     """
 
     variable: str = "x"
-    value: QuantityLike = "0 m"
-    direction: Direction = "rising"
+    value: QuantityLike = field(default="0 m", compare=False)
+    direction: Direction = field(default="rising", compare=False)
     terminal: bool = True
     name: str = ""
-    _v: float = field(init=False, repr=False, compare=False)
-    _dir: float = field(init=False, repr=False, compare=False)
+    _v: float = field(init=False, repr=False)
+    _dir: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.variable not in _UNIT_OF:
@@ -244,10 +252,10 @@ class Threshold(Event):
 class AtTime(Event):
     """Stop (or record) at time ``t`` after launch."""
 
-    t: QuantityLike = "1 s"
+    t: QuantityLike = field(default="1 s", compare=False)
     terminal: bool = True
     name: str = "time"
-    _t: float = field(init=False, repr=False, compare=False)
+    _t: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._t = to_si(self.t, "time", f"{self.name}.t")
