@@ -308,3 +308,63 @@ def test_fly_with_events_equal_by_si_reports_each_under_its_name():
     other = bl.fly(launch, None, env, (bl.CrossesPlane(x="12.25 m", name="line"),))
     assert first.events["net"].t == again.events["net"].t == other.events["line"].t
     assert "net" not in other.events
+
+
+QUANTITY_UNITS = [("m", "length"), ("yd", "length"), ("mm", "length"), ("mile", "length"),
+                  ("m/s", "speed"), ("mph", "speed"), ("km/h", "speed"), ("ft/s", "speed"),
+                  ("deg", "angle"), ("rad", "angle"), ("arcmin", "angle"), ("g", "mass"),
+                  ("lb", "mass"), ("m/s^2", "acceleration"), ("ft/s^2", "acceleration"),
+                  ("kg/m^3", "density"), ("Pa*s", "viscosity"), ("cm^2", "area"),
+                  ("K", "temperature"), ("delta_degC", "temperature_difference"),
+                  ("rpm", "angular_speed"), ("lb/in^2", "areal_density"), ("hPa", "pressure")]
+
+
+@pytest.mark.parametrize("unit, dimension", QUANTITY_UNITS)
+def test_quantity_si_by_a_kept_factor_is_pint_s_own_float(unit, dimension):
+    import random
+
+    rng = random.Random(7)
+    magnitudes = [0, 1, -3, 2 ** 60, 0.0, -0.0, 1e-300, 5e99] + [
+        rng.uniform(-1e3, 1e3) for _ in range(50)] + [rng.lognormvariate(0, 20) for _ in range(50)]
+    si_unit = units._SI_UNIT[dimension]
+    for m in magnitudes:
+        q = Q_(m, unit)
+        expected = float(q.m_as(si_unit))
+        if not abs(expected) <= 1e100:
+            continue
+        for _ in range(2):  # the first call checks the units, the second uses the factor
+            got = units.to_si(q, dimension, "f")
+            assert type(got) is float and got == expected
+            assert str(got) == str(expected)  # the same float, sign of zero included
+    assert q._units in units._SI_FACTOR[dimension]
+
+
+def test_kept_factors_still_check_each_magnitude_and_each_dimension():
+    import numpy as np
+
+    assert units.to_si(Q_(2.0, "m"), "length", "f") == 2.0  # the factor of m is kept
+    bad = [(Q_(float("nan"), "m"), "finite"), (Q_(1e101, "m"), r"at most 1e\+100 m in size"),
+           (Q_(10 ** 120, "m"), "digits"),
+           (Q_(np.array([1.0, 2.0]), "m"), "single value")]
+    for q, words in bad:
+        with pytest.raises(InputError, match=words) as info:
+            units.to_si(q, "length", "ground.height")
+        assert info.value.field == "ground.height"
+    assert units.to_si(Q_(np.float64(2.5), "m"), "length", "f") == 2.5  # numpy scalars: slow path
+    with pytest.raises(InputError, match="dimension") as info:  # kept for length, not speed
+        units.to_si(Q_(2.0, "m"), "speed", "launch.speed")
+    assert info.value.field == "launch.speed"
+    with pytest.raises(InputError, match="angle unit"):
+        units.to_si(Q_(30.0, "deg*m/s"), "speed", "launch.speed")
+    assert units.to_si(Q_(15, "degC"), "temperature", "f") == 288.15  # offset units: pint each time
+    assert Q_(1, "degC")._units not in units._SI_FACTOR["temperature"]
+    with pytest.raises(InputError, match="temperatures"):
+        units.to_si(Q_(10, "degC"), "temperature_difference", "f")
+
+
+def test_launch_from_si_is_the_launch_of_its_floats():
+    launch = bl.Launch.from_si(30.0, 0.1, 1.0, 2.5, -0.5, azimuth=0.2)
+    assert launch.to_si() == (30.0, 0.1, 0.2, 1.0, 2.5, -0.5)
+    assert launch == bl.Launch(speed="30 m/s", angle="0.1 rad", position=("1 m", "2.5 m", "-0.5 m"),
+                               azimuth="0.2 rad")
+    assert launch.speed.units == Q_(1, "m/s").units and launch.position[1].m_as("m") == 2.5

@@ -18,13 +18,14 @@ import numpy as np
 import pint
 
 from .errors import InputError
-from .units import Q_, QuantityLike, to_si, to_si_vector
+from .units import Q_, QuantityLike, to_si, to_si_vector, ureg
 from .values import frozen_value
 
 __all__ = ["Launch", "LaunchSI", "Spin", "SPIN_AXES"]
 
 _HALF_PI = math.pi / 2.0
 _TWO_PI = 2.0 * math.pi
+_M_PER_S, _RAD, _M = ureg.Unit("m/s"), ureg.Unit("rad"), ureg.Unit("m")  # parsed once
 _ANGLE_SLACK = 1e-12  # rad: "90 deg" converted through pint may round by an ulp
 
 
@@ -267,9 +268,9 @@ class Launch:
         check_angle(float(angle), "launch.angle", angle)
         if not (-2 * math.pi <= float(azimuth) <= 2 * math.pi):
             raise InputError("launch.azimuth", azimuth, "an azimuth between -2 pi and 2 pi rad")
-        return cls(Q_(float(speed), "m/s"), Q_(float(angle), "rad"),
-                   position=(Q_(float(x0), "m"), Q_(float(y0), "m"), Q_(float(z0), "m")),
-                   azimuth=Q_(float(azimuth), "rad"))
+        return cls(Q_(float(speed), _M_PER_S), Q_(float(angle), _RAD),
+                   position=(Q_(float(x0), _M), Q_(float(y0), _M), Q_(float(z0), _M)),
+                   azimuth=Q_(float(azimuth), _RAD))
 
     # --- lowering and derived quantities ----------------------------------------------
     def to_si(self) -> LaunchSI:

@@ -173,7 +173,39 @@ def to_si(value: Any, dimension: str, field: str) -> float:
     if type(value) is str:
         si = _SI_OF_STRING[dimension].get(value)
         return _string_to_si(value, dimension, field) if si is None else si
+    if isinstance(value, pint.Quantity):
+        known = _SI_FACTOR[dimension].get(value._units)
+        if known is not None and known[0] is value._REGISTRY is ureg.get():
+            # units already checked for this dimension: what is left is the magnitude's
+            # check (a plain real, not too large) and pint's own step, magnitude * factor
+            m = value._magnitude
+            if type(m) is float or (type(m) is int and -MAX_MAGNITUDE <= m <= MAX_MAGNITUDE):
+                si = m * known[1]
+                if -MAX_MAGNITUDE <= si <= MAX_MAGNITUDE:
+                    return si
     return _quantity_to_si(value, dimension, field)
+
+
+#: dimension -> {units of a quantity that converted: (its registry, the factor to SI)}.
+#: Checking a quantity's units (dimension, angle units, offsets) and finding pint's
+#: conversion factor cost 9 to 25 us a call; they depend on the units alone.  Only
+#: multiplicative units are kept: pint converts them as magnitude * factor (plain
+#: registry ``_convert``), the factor being what it converts 1.0 to, so a kept factor
+#: gives the very float pint gives.
+_SI_FACTOR: dict[str, dict[Any, tuple[Any, float]]] = {name: {} for name in DIMENSIONS}
+_SI_FACTOR_SIZE = 256  # units kept per dimension; the oldest goes first when full
+
+
+def _remember_factor(q: pint.Quantity, dimension: str) -> None:
+    """Keep the SI factor of ``q``'s units (which passed every check of ``dimension``)."""
+    cache = _SI_FACTOR[dimension]
+    if q._units in cache or not q._is_multiplicative:
+        return
+    if len(cache) >= _SI_FACTOR_SIZE:
+        del cache[next(iter(cache))]
+    factor = Q_(1.0, q._units).m_as(_SI_UNIT[dimension])
+    if type(factor) is float:
+        cache[q._units] = (q._REGISTRY, factor)
 
 
 #: dimension -> {string: its SI float}, for the strings that converted (strings are
@@ -205,6 +237,8 @@ def _quantity_to_si(value: Any, dimension: str, field: str) -> float:
     if not abs(result) <= MAX_MAGNITUDE:
         raise InputError(field, value, _describe(dimension, "finite"),
                          f"at most {MAX_MAGNITUDE:g} {DIMENSIONS[dimension][0]} in size")
+    if q is value and q._REGISTRY is ureg.get():
+        _remember_factor(q, dimension)
     return result
 
 
