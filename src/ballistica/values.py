@@ -11,25 +11,28 @@ object built from strings.
 
 The objects here are built on a **draft**: a twin class with the same slots, the same
 methods and Python's ordinary ``__setattr__``.  The constructor turns the new instance
-into its draft (one ``__class__`` write, :data:`set_class`), fills and checks the fields with plain
-assignments (``self._si = ...`` inside ``__post_init__``), then turns it back into the
-frozen class.  Instances of the draft never escape a constructor: a constructor that
-raises leaves its half-built object unreachable.  Nothing else changes: the class is a
-``dataclasses.dataclass(frozen=True, slots=True)`` (fields, ``repr``, ``==``, hash,
-:func:`dataclasses.replace`, pickling, ``FrozenInstanceError`` on a write), and its
-``__init__`` has the signature the dataclass would generate.
+into its draft (one ``__class__`` write, :data:`set_class`), fills and checks the fields
+with plain assignments (``self._si = ...`` inside ``__post_init__``), then turns it back
+into the frozen class.  Instances of the draft never escape a constructor: one that
+raises leaves its half-built object behind only in the traceback's frames.  Nothing else
+changes: the class is a ``dataclasses.dataclass(frozen=True, slots=True)`` (fields,
+``repr``, ``==``, hash, :func:`dataclasses.replace`, pickling, ``FrozenInstanceError`` on
+a write), and its ``__init__`` has the signature the dataclass would generate.
 
 The classes are final: a subclass would be built by its base's draft (and come out as
-the base class), so subclassing one raises ``TypeError``.
+the base class), so subclassing one raises ``TypeError``.  Code that runs on the draft
+(``__post_init__`` and what it calls) sees ``type(self)`` as the draft: it must not test
+``isinstance(self, TheClass)`` or call zero-argument ``super()``.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import types
-from typing import Any, Callable, TypeVar
+from collections.abc import Callable
+from typing import Any, TypeVar
 
-__all__ = ["frozen_value", "draft_of", "set_class"]
+__all__ = ["draft_of", "frozen_value", "set_class"]
 
 T = TypeVar("T", bound=type)
 
