@@ -193,6 +193,11 @@ def integrate_views(prob, method, controls, output, work):
         landing_knot = NO_KNOT
         h_after_landing = 0.0
         on_knot = on_knot_tolerance(rtol)
+        # the tables' argument rates at the current start (from the last aim) and the
+        # last accepted step's start, for the aim's curvature (core.knots.aim)
+        rate_drag = math.nan
+        rate_lift = math.nan
+        history = (0.0, math.nan, math.nan, math.nan, math.nan)
         while True:
             if attempts >= max_steps:
                 status = st.MAX_STEPS
@@ -211,8 +216,9 @@ def integrate_views(prob, method, controls, output, work):
             aimed = False
             if check_knots and not landing:
                 # aim the step at the next knot it is predicted to reach (core.knots.aim)
-                tau, spent = aim(prob, y, K[0], (arg_drag, arg_lift), (skip_drag, skip_lift),
-                                 h_try, on_knot, ytmp, ftmp, tmp)
+                tau, spent, rate_drag, rate_lift = aim(
+                    prob, y, K[0], (arg_drag, arg_lift), (skip_drag, skip_lift), history,
+                    h_try, on_knot, work)
                 nfev += spent
                 if tau < h_try:
                     h_after_landing = h_try  # the width the controller asked for
@@ -268,6 +274,7 @@ def integrate_views(prob, method, controls, output, work):
                 landed = landing or aimed
                 skip_drag = landing_knot if landing and landing_which == T_DRAG else NO_KNOT
                 skip_lift = landing_knot if landing and landing_which == T_LIFT else NO_KNOT
+                history = (h_try, arg_drag, rate_drag, arg_lift, rate_lift)
                 arg_drag = new_drag
                 arg_lift = new_lift
                 landing = False

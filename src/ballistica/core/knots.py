@@ -212,40 +212,69 @@ def _crossing_time(d, rate, curvature, h):
 
 
 @kernel
-def aim(prob, y, f0, args, skips, h, on_knot, ytmp, ftmp, tmp):
+def curvature_from_history(a0, r0, a1, r1, h):
+    """d^2(argument)/dt^2 at the end of the last accepted step, from the cubic Hermite
+    interpolant of the argument over that step (width h: values a0, a1 and rates r0,
+    r1 at its two ends): p''(h) = (6 (a0 - a1) + h (2 r0 + 4 r1)) / h^2, accurate to
+    O(h^2) (NaN when any input is not finite).  The argument is a function of the
+    state alone, whose second derivative along the flow stays continuous across a
+    knot (the drag is C1 there), so the estimate holds across the knot just landed on."""
+    if not (h > 0.0 and math.isfinite(a0) and math.isfinite(r0) and math.isfinite(a1)
+            and math.isfinite(r1)):
+        return math.nan
+    return (6.0 * (a0 - a1) + h * (2.0 * r0 + 4.0 * r1)) / (h * h)
+
+
+@kernel
+def aim(prob, y, f0, args, skips, history, h, on_knot, work):
     """The step width that ends on the first interior knot either table is predicted to
-    reach within h (h itself if none), and the number of right-hand-side evaluations
-    spent.  ``args`` = (drag, lift) table arguments at y, ``skips`` = (skip_drag,
-    skip_lift): the knots the step starts on; ytmp, ftmp, tmp are state-sized scratch.
+    reach within h (h itself if none), the number of right-hand-side evaluations
+    spent, and the two tables' argument rates at y.  ``args`` = (drag, lift) table
+    arguments at y, ``skips`` = (skip_drag, skip_lift): the knots the step starts on;
+    ``history`` = (h_prev, drag argument and rate, lift argument and rate) at the start
+    of the last accepted step (h_prev = 0 when there is none); ``work`` the flight's
+    scratch (layout.Work: ytmp, ftmp, tmp are used).
 
     The crossing time solves a0 + rate tau + curvature tau^2 / 2 = knot, with the rate
-    a forward difference along f0 and the curvature the difference of the rates at y
-    and at y + eps f0 (one evaluation of f there): exact to second order, so the step
-    lands within about (tau / T)^2 of its change of argument from the knot (T the time
-    scale on which the argument changes)."""
+    a forward difference along f0.  The curvature comes from the last accepted step
+    (:func:`curvature_from_history`, no evaluation) when there is one; otherwise (the
+    first step) it is the difference of the rates at y and at y + eps f0 (one
+    evaluation of f there).  Either is exact to second order, so the step lands within
+    about (tau / T)^2 of its change of argument from the knot (T the time scale on
+    which the argument changes)."""
+    ytmp, ftmp, tmp = work.ytmp, work.ftmp, work.tmp
     a_drag, a_lift = args
+    h_prev = history[0]
     eps = 1e-3 * h
     rate_drag = argument_rate(prob, T_DRAG, y, f0, a_drag, eps, ytmp)
     rate_lift = argument_rate(prob, T_LIFT, y, f0, a_lift, eps, ytmp)
     j_drag = _interior_knot_ahead(prob, T_DRAG, a_drag, rate_drag, h, skips[0], on_knot)
     j_lift = _interior_knot_ahead(prob, T_LIFT, a_lift, rate_lift, h, skips[1], on_knot)
     if j_drag == NO_KNOT and j_lift == NO_KNOT:
-        return h, 0
-    for k in range(N_STATE):
-        ytmp[k] = y[k] + eps * f0[k]
-    rhs(0.0, ytmp, prob, ftmp)  # (the equations of motion do not depend on t)
+        return h, 0, rate_drag, rate_lift
+    curv_drag = curvature_from_history(history[1], history[2], a_drag, rate_drag, h_prev)
+    curv_lift = curvature_from_history(history[3], history[4], a_lift, rate_lift, h_prev)
+    spent = 0
+    if (j_drag != NO_KNOT and not math.isfinite(curv_drag)) or \
+            (j_lift != NO_KNOT and not math.isfinite(curv_lift)):
+        for k in range(N_STATE):
+            ytmp[k] = y[k] + eps * f0[k]
+        rhs(0.0, ytmp, prob, ftmp)  # (the equations of motion do not depend on t)
+        spent = 1
+        if j_drag != NO_KNOT and not math.isfinite(curv_drag):
+            a1 = table_argument(prob, ytmp, T_DRAG)
+            curv_drag = (argument_rate(prob, T_DRAG, ytmp, ftmp, a1, eps, tmp) - rate_drag) / eps
+        if j_lift != NO_KNOT and not math.isfinite(curv_lift):
+            a1 = table_argument(prob, ytmp, T_LIFT)
+            curv_lift = (argument_rate(prob, T_LIFT, ytmp, ftmp, a1, eps, tmp) - rate_lift) / eps
     tau = h
-    for which in range(2):
-        j = j_drag if which == T_DRAG else j_lift
-        if j == NO_KNOT:
-            continue
-        a0 = a_drag if which == T_DRAG else a_lift
-        rate = rate_drag if which == T_DRAG else rate_lift
-        a1 = table_argument(prob, ytmp, which)
-        y1_rate = argument_rate(prob, which, ytmp, ftmp, a1, eps, tmp)  # at y + eps f0
-        curvature = (y1_rate - rate) / eps
-        tau = min(tau, _crossing_time(prob.tables[which, 0, j] - a0, rate, curvature, h))
-    return tau, 1
+    if j_drag != NO_KNOT:
+        tau = min(tau, _crossing_time(prob.tables[T_DRAG, 0, j_drag] - a_drag, rate_drag,
+                                      curv_drag, h))
+    if j_lift != NO_KNOT:
+        tau = min(tau, _crossing_time(prob.tables[T_LIFT, 0, j_lift] - a_lift, rate_lift,
+                                      curv_lift, h))
+    return tau, spent, rate_drag, rate_lift
 
 
 @kernel
