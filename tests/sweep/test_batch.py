@@ -284,3 +284,52 @@ def test_targets_solved_on_their_own_read_the_single_answer():
         assert cols["angle_rad"][0] == single["angle_rad"]
         assert cols["flight_time_s"][0] == single["flight_time_s"]
         assert cols["miss_m"][0] == single["miss_m"]
+
+
+def test_compiled_columns_follow_the_summary_rules():
+    """lowering.batch_columns against the summary rules written out with numpy, on
+    made-up flights covering each branch: the apex not fired (NaN), fired below the
+    highest of start and end, above it; the end above, below and level with the start."""
+    rng = np.random.default_rng(3)
+    n, n_ev = 400, 3
+    t_end = rng.uniform(0.1, 5.0, n)
+    pos = rng.normal(0.0, 10.0, (n, 3))
+    vel = rng.normal(0.0, 20.0, (n, 3))
+    ev_t = rng.uniform(0.0, 5.0, (n, n_ev))
+    ev_p = rng.normal(0.0, 10.0, (n, n_ev, 3))
+    y0 = rng.normal(0.0, 10.0, (n, 3))
+    apex = 1
+    ev_t[::5, apex] = np.nan
+    ev_t[::7, 2] = np.nan
+    pos[::11, 1] = y0[::11, 1]  # a tie: the start is the highest point
+    res = lowering.BatchFlights(np.zeros(n, dtype=np.int64), t_end, pos, vel, ev_t, ev_p,
+                                ev_p * 0.5, np.ones((n, n_ev), dtype=np.int64),
+                                np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                                np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                                np.zeros(n, dtype=np.int64))
+    names, block = lowering.batch_columns(res, y0, apex, [0, 2])
+    col = dict(zip(names, block))
+    top_is_end = pos[:, 1] > y0[:, 1]
+    top_t = np.where(top_is_end, t_end, 0.0)
+    top_p = np.where(top_is_end[:, None], pos, y0)
+    use_apex = np.isfinite(ev_t[:, apex]) & (ev_p[:, apex, 1] > top_p[:, 1])
+    top_t = np.where(use_apex, ev_t[:, apex], top_t)
+    top_p = np.where(use_apex[:, None], ev_p[:, apex], top_p)
+    assert use_apex.any() and (~use_apex & np.isfinite(ev_t[:, apex])).any()
+    vh = np.hypot(vel[:, 0], vel[:, 2])
+    expected = {
+        "flight_time_s": t_end, "range_m": np.hypot(pos[:, 0] - y0[:, 0], pos[:, 2] - y0[:, 2]),
+        "apex_height_m": top_p[:, 1], "apex_time_s": top_t, "apex_x_m": top_p[:, 0],
+        "impact_speed_mps": np.sqrt(vh * vh + vel[:, 1] ** 2),
+        "impact_angle_deg": np.degrees(np.arctan2(-vel[:, 1], vh)),
+        "end_x_m": pos[:, 0], "end_y_m": pos[:, 1], "end_z_m": pos[:, 2],
+        "end_vx_mps": vel[:, 0], "end_vy_mps": vel[:, 1], "end_vz_mps": vel[:, 2],
+        "#0_t_s": ev_t[:, 0], "#0_x_m": ev_p[:, 0, 0], "#0_y_m": ev_p[:, 0, 1],
+        "#0_z_m": ev_p[:, 0, 2], "#1_t_s": ev_t[:, 2], "#1_x_m": ev_p[:, 2, 0],
+        "#1_y_m": ev_p[:, 2, 1], "#1_z_m": ev_p[:, 2, 2]}
+    assert set(col) == set(expected)
+    for name, want in expected.items():
+        if name == "impact_angle_deg":  # numpy's arctan2 may be a vector routine: 1 ulp
+            np.testing.assert_allclose(col[name], want, rtol=4e-16, atol=0, err_msg=name)
+        else:
+            np.testing.assert_array_equal(col[name], want, err_msg=name)

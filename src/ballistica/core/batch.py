@@ -40,7 +40,7 @@ from .layout import (E_TERMINAL, I_CAPACITY, I_EVENT_CAPACITY, I_EVENTS, I_N_TOT
                      N_STATS, S_EVENTS, S_SAMPLES)
 
 __all__ = ["fly_many", "fly_many_paths", "closest_approach_many", "fill_starts", "chunk_bounds",
-           "NO_EVENT", "CHUNKS_PER_THREAD"]
+           "flight_columns", "NO_EVENT", "CHUNKS_PER_THREAD", "SUMMARY_ROWS", "N_SUMMARY"]
 
 NO_EVENT = -1  #: ``last_terminal`` of a flight that no terminal event ended
 BUFFER_FULL_CODE = _status.BUFFER_FULL
@@ -295,6 +295,71 @@ def closest_approach_many(static, index, rows, n_threads, closest):
                              samples, steps)
             out_t[i] = tt
             out_d[i] = d
+
+
+#: the rows of :func:`flight_columns`: the summary numbers, the end state, then
+#: (t, x, y, z) of the first firing of each listed event
+SUMMARY_ROWS = ("flight_time_s", "range_m", "apex_height_m", "apex_time_s", "apex_x_m",
+                "impact_speed_mps", "impact_angle_deg", "end_x_m", "end_y_m", "end_z_m",
+                "end_vx_mps", "end_vy_mps", "end_vz_mps")
+N_SUMMARY = len(SUMMARY_ROWS)
+_DEGREES = 180.0 / math.pi  # the factor of numpy's degrees
+
+
+@numba.njit(parallel=True, cache=True, nogil=True, error_model="numpy")
+def flight_columns(t_end, position, velocity, event_t, event_position, launch_at, apex, listed,
+                   columns):
+    """The columns of a batch's flights in one pass: row r of ``columns``
+    (N_SUMMARY + 4 len(listed), N), column i for flight i, from the flights' end time
+    ``t_end`` (N,) [s] (they start at t = 0), end ``position`` and ``velocity`` (N, 3),
+    the first firing of each event ``event_t`` (N, E) and ``event_position`` (N, E, 3)
+    and the launch points ``launch_at`` (N, 3) [m]:
+
+    * the flight time [s] and the horizontal range from the launch point to the end,
+      hypot(dx, dz) [m];
+    * the highest point [m, s]: the end when it is higher than the start (the start
+      on a tie), or the located apex event (index ``apex``) when that fired higher;
+    * the impact speed |v_end| = sqrt(hypot(vx, vz)^2 + vy^2) [m/s] and the impact
+      angle below the horizontal, atan2(-vy, hypot(vx, vz)) [deg];
+    * the end position and velocity;
+    * then, for each event index in ``listed``, the time and position of its first
+      firing (NaN when it did not fire).
+
+    The arithmetic is that of the numpy expressions of the summary, element by element
+    (``tests/sweep/test_batch.py`` holds them equal)."""
+    for i in numba.prange(t_end.shape[0]):
+        x0, y0, z0 = launch_at[i, 0], launch_at[i, 1], launch_at[i, 2]
+        x, y, z = position[i, 0], position[i, 1], position[i, 2]
+        vx, vy, vz = velocity[i, 0], velocity[i, 1], velocity[i, 2]
+        t = t_end[i]
+        if y > y0:
+            top_t, top_x, top_y = t, x, y
+        else:
+            top_t, top_x, top_y = 0.0, x0, y0
+        apex_t = event_t[i, apex]
+        if math.isfinite(apex_t) and event_position[i, apex, 1] > top_y:
+            top_t, top_x, top_y = apex_t, event_position[i, apex, 0], event_position[i, apex, 1]
+        vh = math.hypot(vx, vz)
+        columns[0, i] = t
+        columns[1, i] = math.hypot(x - x0, z - z0)
+        columns[2, i] = top_y
+        columns[3, i] = top_t
+        columns[4, i] = top_x
+        columns[5, i] = math.sqrt(vh * vh + vy * vy)
+        columns[6, i] = math.atan2(-vy, vh) * _DEGREES
+        columns[7, i] = x
+        columns[8, i] = y
+        columns[9, i] = z
+        columns[10, i] = vx
+        columns[11, i] = vy
+        columns[12, i] = vz
+        for k in range(listed.shape[0]):
+            e = listed[k]
+            r = N_SUMMARY + 4 * k
+            columns[r, i] = event_t[i, e]
+            columns[r + 1, i] = event_position[i, e, 0]
+            columns[r + 2, i] = event_position[i, e, 1]
+            columns[r + 3, i] = event_position[i, e, 2]
 
 
 @view

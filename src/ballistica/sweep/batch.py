@@ -4,10 +4,11 @@
 Lowering follows :func:`ballistica.fly` step by step (the same option checks, the
 same parameter rows, event specs and controls), so each flight is the single
 flight: event times and states, the end state, the status and the step counts are
-equal to the last bit.  The summary numbers computed from them here with numpy
-agree with :class:`~ballistica.trajectory.Summary` to 1e-12 relative, not always to
-the bit, for two reasons: numpy's ``hypot`` (the C library's) and CPython's
-``math.hypot`` may round the last bit differently; and the apex is the located
+equal to the last bit.  The summary numbers computed from them in one compiled pass
+(:func:`ballistica.lowering.batch_columns`) agree with
+:class:`~ballistica.trajectory.Summary` to 1e-12 relative, not always to the bit, for
+two reasons: the C library's ``hypot`` and CPython's ``math.hypot`` may round the last
+bit differently; and the apex is the located
 apex event (or the start or the end when it did not fire), where the single flight
 takes the highest of its samples and the event, which differ by round-off only
 (the located apex is the top of the dense polynomial, a sample beside it is lower
@@ -87,39 +88,16 @@ def lower_group(body: Any, environment: Any, until: Sequence[Any],
     return group, force.params
 
 
-def summary_arrays(y0: np.ndarray, res: lowering.BatchFlights, apex_i: int
-                   ) -> dict[str, np.ndarray]:
-    """The Summary numbers of each flight (see the module docstring for how they agree
-    with the single flight's); ``y0`` (N, 3) the launch positions."""
-    pos, vel = res.position_end, res.velocity_end
-    apex_t = res.event_t[:, apex_i]
-    apex_p = res.event_position[:, apex_i, :]
-    # the highest of the start and the end (the first on a tie), unless the apex is higher
-    top_is_end = pos[:, 1] > y0[:, 1]
-    top_t = np.where(top_is_end, res.t_end, 0.0)
-    top_p = np.where(top_is_end[:, None], pos, y0)
-    use_apex = np.isfinite(apex_t) & (apex_p[:, 1] > top_p[:, 1])
-    top_t = np.where(use_apex, apex_t, top_t)
-    top_p = np.where(use_apex[:, None], apex_p, top_p)
-    vh = np.hypot(vel[:, 0], vel[:, 2])
-    return {
-        "flight_time_s": res.t_end - 0.0,
-        "range_m": np.hypot(pos[:, 0] - y0[:, 0], pos[:, 2] - y0[:, 2]),
-        "apex_height_m": top_p[:, 1].copy(),
-        "apex_time_s": top_t,
-        "apex_x_m": top_p[:, 0].copy(),
-        "impact_speed_mps": np.sqrt(vh * vh + vel[:, 1] * vel[:, 1]),
-        "impact_angle_deg": np.degrees(np.arctan2(-vel[:, 1], vh)),
-    }
-
-
 _STATUS_NAMES = np.array([lowering.core_status.NAMES.get(i, "buffer_full") for i in range(8)],
                          dtype=object)
 
 
 def columns_of(group: Group, y0: np.ndarray, res: lowering.BatchFlights
                ) -> dict[str, np.ndarray]:
-    """Engine columns (without the scene checks) of one group's flights."""
+    """Engine columns (without the scene checks) of one group's flights; ``y0`` (N, 3)
+    the launch positions.  The numbers come from one compiled pass
+    (:func:`ballistica.lowering.batch_columns`: the summary numbers, the end state and
+    each event's first firing), as rows of one array."""
     status = np.clip(res.status, 0, 7)
     names = np.array(group.names, dtype=object)
     last = res.last_terminal
@@ -132,17 +110,13 @@ def columns_of(group: Group, y0: np.ndarray, res: lowering.BatchFlights
         "cd_table_clamped": ((res.domain_flags != 0) & (group.drag is not None)
                              & (not group.table_error)),
     }
-    cols.update(summary_arrays(y0, res, group.names.index(APEX_EVENT_NAME)))
-    for j, c in enumerate(("end_x_m", "end_y_m", "end_z_m")):
-        cols[c] = res.position_end[:, j].copy()
-    for j, c in enumerate(("end_vx_mps", "end_vy_mps", "end_vz_mps")):
-        cols[c] = res.velocity_end[:, j].copy()
-    for e, name in enumerate(group.names):
-        if name == APEX_EVENT_NAME:
-            continue
-        cols[f"{name}_t_s"] = res.event_t[:, e].copy()
-        for j, c in enumerate(("x_m", "y_m", "z_m")):
-            cols[f"{name}_{c}"] = res.event_position[:, e, j].copy()
+    listed = [e for e, name in enumerate(group.names) if name != APEX_EVENT_NAME]
+    rows, block = lowering.batch_columns(res, y0, group.names.index(APEX_EVENT_NAME), listed)
+    for r, row in enumerate(rows):
+        if row.startswith("#"):
+            k, unit = row[1:].split("_", 1)
+            row = f"{group.names[listed[int(k)]]}_{unit}"
+        cols[row] = block[r]
     return cols
 
 
