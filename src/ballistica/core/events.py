@@ -187,13 +187,28 @@ def locate_zero(row, step, ta, ga, tb, gb, work, use_rate):
 
 
 @kernel
+def _turns_away(ga, ra, gb):
+    """With one extremum inside an interval (the rate changes sign once), g cannot
+    reach zero there when both ends are on the same side of zero and the extremum
+    lies farther from zero than the ends: a maximum (the rate goes from + to -) of
+    positive ends, a minimum of negative ends.  (The height over the ground on the
+    step over the apex is the common case.)  Then g keeps its sign on the whole
+    interval and there is nothing to locate: the firings found are those of the
+    located extremum's two halves, none."""
+    if ra > 0.0:
+        return ga > 0.0 and gb > 0.0
+    return ga < 0.0 and gb < 0.0
+
+
+@kernel
 def _interval_firings(row, step, ta, ga, ra, tb, gb, rb, count, work):
     """Firings on [ta, tb] given g and dg/dt at both ends: one interior extremum (a sign
-    change of the rate) is located first and both halves checked.  Appends to
+    change of the rate) is located first and both halves checked, unless g turns away
+    from zero there (:func:`_turns_away`).  Appends to
     work.thetas from index ``count``; returns the new count."""
     thetas = work.thetas
     direction = row[E_DIRECTION]
-    if ra * rb < 0.0:
+    if ra * rb < 0.0 and not _turns_away(ga, ra, gb):
         te = locate_zero(row, step, ta, ra, tb, rb, work, True)
         ge = _value_on_step(row, step, te, work.tmp)
         if fires(direction, ga, ge):
