@@ -40,9 +40,9 @@ SOLVE_MAX_STEPS = 10_000
 #: Default ``max_total_steps`` of one solve call: attempted steps (accepted + rejected) of
 #: all its trial flights together.  A step of a solve's trial flight costs 0.3 to 2.5 us
 #: here (1.3 us in the costliest solve of the test suite, the least speed of a tennis ball
-#: to 300 m: 168,000 steps, 0.23 s), so a solve ends within 0.5 s; in the one slow regime
-#: known (flights of ~1e5 s falling at terminal speed, far below the launch) a step costs
-#: up to 14 us: 2.8 s (docs/errors.md, "Bounded work").
+#: to 300 m: 168,000 steps, 0.23 s), so a solve ends within 0.5 s; flights of ~1e5 s
+#: falling at terminal speed, far below the launch, cost the same since subnormal
+#: velocities are set to zero (0.26 s for a whole budget; docs/errors.md, "Bounded work").
 SOLVE_MAX_TOTAL_STEPS = 200_000
 #: Largest accepted ``max_total_steps``.
 MAX_TOTAL_STEPS = 100_000_000

@@ -71,6 +71,26 @@ def _all_finite(a):
     return True
 
 
+_SMALLEST_NORMAL = 2.2250738585072014e-308
+
+
+@kernel
+def flush_subnormal(a):
+    """Set the subnormal components of ``a`` (0 < |a_k| < 2.2e-308) to zero; return
+    whether there were any.  A velocity that drag has decayed below 1e-308 m/s is
+    zero for every purpose, but arithmetic on subnormal numbers takes the processor's
+    slow path (about 10x per step measured: a ball falling at its terminal speed for
+    1e5 s, its horizontal velocity stuck at 1e-321 m/s by the method's stability
+    function near 1, took 9-17 us a step instead of 1 us)."""
+    flushed = False
+    for k in range(a.shape[0]):
+        v = a[k]
+        if v != 0.0 and abs(v) < _SMALLEST_NORMAL:
+            a[k] = 0.0
+            flushed = True
+    return flushed
+
+
 @kernel
 def _copy(src, dst):
     for k in range(src.shape[0]):
@@ -279,6 +299,11 @@ def integrate_views(prob, method, controls, output, work):
                 arg_lift = new_lift
                 landing = False
             accepted += 1
+            if flush_subnormal(y_new):
+                # the derivative at the end follows the flushed state (and the next
+                # step's first stage is f(y_new), as a replay from the sample computes it)
+                step_flags |= rhs(t + h_try, y_new, prob, K[n_stages])
+                nfev += 1
             # events inside this step, in time order; the dense output is built only
             # for a step that may hold a firing (or when the caller keeps it)
             t_end = t_max if lands_on_t_max else t + h_try
@@ -394,6 +419,8 @@ def dense_pieces_views(prob, method, t, y, h):
     for i in range(n_steps):
         rhs(t[i], y[i], prob, K[0])
         rk_step(t[i], y[i], h[i], method, K, prob, y_new, ytmp)
+        if flush_subnormal(y_new):  # as integrate_views does after accepting the step
+            rhs(t[i] + h[i], y_new, prob, K[method.n_stages])
         if method.n_total > method.n_stages + 1:
             rk_dense_stages(t[i], y[i], h[i], method, K, prob, ytmp)
         dense_coefficients(h[i], K, method.P, method.n_total, method.degree, q[i])
