@@ -24,7 +24,11 @@ Rules the loop keeps (the contract tests check):
    are kept, and out_h[0] is the first accepted step: no buffer can fill up.
 6. with an adaptive method, no accepted step passes a knot of a drag or lift table
    inside it (:mod:`.knots`): a step predicted to reach one is aimed at it, and a step
-   that passes one anyway is taken again, shorter, to end on it.
+   that passes one anyway is taken again, shorter, to end on it;
+7. no sample holds a subnormal component: after an accepted step such components
+   (below 2.2e-308 in size, a velocity drag has decayed away) are set to zero and the
+   derivative there is evaluated again (:func:`flush_subnormal`; subnormal arithmetic
+   is ~10x slower, ``tests/flight/test_flight_subnormal.py``).
 
 :func:`run` is the plain-Python entry that allocates buffers and unpacks results.
 """

@@ -20,9 +20,10 @@ already computed) and the step is taken again, shorter, to end on the knot.  The
 step starts on the knot and integrates a right-hand side that is smooth from its start.
 
 To spare most of those discarded steps, a step that is predicted to reach a knot is
-aimed at it: the argument's rate and curvature at the step's start (by differences
-along the flow, one extra right-hand-side evaluation) give the crossing time to second
-order, and the step is shortened to it.  An aimed step ends within a small fraction of
+aimed at it: the argument's rate at the step's start (a difference along the flow) and
+its curvature (from the cubic Hermite interpolant of the argument over the last
+accepted step; on the first step a difference of rates, one extra right-hand-side
+evaluation) give the crossing time to second order, and the step is shortened to it.  An aimed step ends within a small fraction of
 its change of the argument from the knot; a knot that close to a step's end counts as
 landed on (:func:`on_knot_tolerance`).  The sliver of the other piece that such a near
 landing leaves inside a step costs, for an interior knot where the pieces agree in
@@ -30,7 +31,8 @@ value and slope, the square of that fraction times the error of an unhandled cro
 the end knots of a table (where the held end value meets the last piece with a jump in
 slope) are always located exactly.
 
-Cost: at least one step per knot crossed, plus the extra evaluation of an aimed step.
+Cost: at least one step per knot crossed (and one extra evaluation if the first step
+is aimed).
 Measured on the G1 bullet of ``python -m benchmarks --only batch`` (800 m/s flat, drops
 every 100 m to 1000 m, 30 knots of the G1 table crossed), DOP853 at the default rtol
 1e-10: 495 right-hand-side evaluations and a largest drop error of 4e-11 m against an
