@@ -206,3 +206,36 @@ def test_replayed_dense_output_equals_the_kept_one_across_knots():
     times = np.linspace(0.0, float(kept.si.t[-1]), 997)
     assert np.array_equal(np.array([kept.state_at(t) for t in times]),
                           np.array([rebuilt.state_at(t) for t in times]))
+
+
+@pytest.mark.parametrize("h", [1e-3, 0.1, 2.0])
+def test_curvature_from_history_is_exact_for_a_cubic(h):
+    """The aim's curvature from the last step (values and rates at its two ends) is the
+    second derivative at the step's end of the interpolating cubic: exact for a cubic
+    a(t) = a0 + r t + c t^2 / 2 + d t^3 / 6, where a''(h) = c + d h."""
+    a0, r, c, d = 11.7, -0.31, 0.052, -0.013
+
+    def a(t):
+        return a0 + r * t + c * t * t / 2 + d * t ** 3 / 6
+
+    def rate(t):
+        return r + c * t + d * t * t / 2
+
+    got = knots.curvature_from_history(a(0.0), rate(0.0), a(h), rate(h), h)
+    # exact but for the rounding of 6 (a0 - a1) / h^2: a few ulps of a0 over h^2
+    assert got == pytest.approx(c + d * h, rel=1e-12, abs=50 * 2.2e-16 * abs(a0) / h ** 2)
+    assert math.isnan(knots.curvature_from_history(a0, math.nan, a(h), rate(h), h))
+    assert math.isnan(knots.curvature_from_history(a0, r, a(h), rate(h), 0.0))
+
+
+def test_aimed_steps_spend_one_evaluation_at_most():
+    """After the first step the aim's curvature comes from the last accepted step: a
+    flight across many knots spends at most one extra evaluation on aiming, so its
+    evaluations are those of its attempted steps, the start and the first step's size."""
+    body = bl.Body("10 g", "7.8 mm", "g1", ballistic_coefficient="0.3 lb/in^2")
+    traj = bl.fly(bl.Launch(speed="800 m/s", angle="1 deg"), body, method="dopri5")
+    attempts = traj.n_steps + traj._raw.rejected
+    per_step = 6  # DOPRI5: six new stages per attempted step (first same as last)
+    # start, initial step size, the stages, the apex and ground steps' dense output
+    # (none for DOPRI5), at most one aim evaluation
+    assert traj._raw.nfev - 2 - per_step * attempts in (0, 1)
