@@ -120,7 +120,7 @@ def part_a() -> dict[str, Any]:
                            height="2.5 m", rtol=1e-13, atol=1e-13)["range_m"]
     rows = []
     for method, rtol in (("dop853", 1e-10), ("dop853", 1e-8), ("dop853", 1e-6),
-                         ("dopri5", 1e-8), ("dopri5", 1e-6)):
+                         ("dopri5", 1e-8), ("dopri5", 1e-6), ("dopri5", 1e-5)):
         med, best, cols = _timed(lambda r=rtol, m=method: sweep.fly_arrays(
             Q_(speed, "m/s"), Q_(angle, "deg"), body, env, height="2.5 m", rtol=r, atol=r,
             method=m),
