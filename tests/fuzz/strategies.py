@@ -64,6 +64,12 @@ def finite(value) -> bool:
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         if type(value).__name__ == "Clearance" and not value.reaches_obstacle:
             return True  # documented: NaN height and infinite time when it never gets there
+        if type(value).__name__ == "AimSolution" and not value.meets_tolerance \
+                and value.miss_error.m == math.inf:
+            # documented (docs/errors.md): an answer no re-flight could verify within the
+            # solve's limits has an infinite error estimate and is flagged
+            return all(finite(getattr(value, name)) for name in
+                       ("angle", "flight_time", "impact_speed", "impact_angle", "miss"))
         return all(finite(getattr(value, f.name)) for f in dataclasses.fields(value))
     return True
 

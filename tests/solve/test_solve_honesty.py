@@ -264,3 +264,18 @@ def test_max_total_steps_is_checked():
         solve.angles_through(target=("20 m", "1 m"), speed="30 m/s", max_total_steps=0)
     with pytest.raises(bl.InputError, match="max_total_steps"):
         solve.angles_through(target=("20 m", "1 m"), speed="30 m/s", max_total_steps=10 ** 30)
+
+
+def test_an_answer_no_re_flight_could_verify_is_flagged_with_an_infinite_error():
+    """Found by the fuzz suite: a golf ball aimed 733 m down with max_steps=600 and 20
+    trial flights; the answer is found but its re-flights at tighter tolerances cannot
+    be flown within those limits: the miss is the search flight's, its error estimate
+    infinite, and the answer flagged (docs/errors.md)."""
+    from ballistica import presets
+
+    _, answer = solve.aim_point(target=("1.0 m", "-733.0 m"), speed="22.0 m/s",
+                                body=presets.get("golf-ball"), height="3.0 m", max_steps=600,
+                                max_evaluations=20)
+    assert answer.miss_error.m == math.inf and not answer.meets_tolerance
+    assert math.isfinite(answer.miss.m) and answer.miss.m < 1e-6
+    assert answer.as_si_dict()["miss_error_m"] == math.inf
