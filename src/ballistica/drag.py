@@ -38,6 +38,7 @@ import numpy as np
 from .core import aero
 from . import limits
 from .errors import InputError
+from .values import reduce_slots
 from .io import tables as table_io
 
 __all__ = [
@@ -86,6 +87,8 @@ class Validity:
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("Validity is immutable")
+
+    __reduce__ = reduce_slots
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Validity) and (
@@ -186,6 +189,8 @@ class DragModel:
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable")
+
+    __reduce__ = reduce_slots
 
 
 class NoDrag(DragModel):

@@ -21,7 +21,7 @@ from .core.lift import EARTH_ROTATION_RATE as _EARTH_RATE, earth_rotation_vector
 from .errors import InputError
 from .limits import MAX_GRAVITY, MIN_GRAVITY, check_gravity
 from .units import Q_, QuantityLike, to_si, to_si_vector
-from .values import frozen_value
+from .values import frozen_value, reduce_slots
 
 __all__ = ["Air", "Environment", "STANDARD_GRAVITY", "EarthRotation", "EARTH_ROTATION_RATE",
            "environment_from"]
@@ -164,6 +164,8 @@ class EarthRotation:
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("EarthRotation is immutable")
+
+    __reduce__ = reduce_slots
 
     @property
     def latitude(self) -> float:

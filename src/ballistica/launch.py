@@ -19,7 +19,7 @@ import pint
 
 from .errors import InputError
 from .units import Q_, QuantityLike, to_si, to_si_vector, ureg
-from .values import frozen_value
+from .values import frozen_value, reduce_slots
 
 __all__ = ["Launch", "LaunchSI", "Spin", "SPIN_AXES"]
 
@@ -68,6 +68,8 @@ class _Frozen:
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable")
+
+    __reduce__ = reduce_slots
 
 
 def _set(obj: Any, **values: Any) -> None:

@@ -103,3 +103,31 @@ def frozen_value(cls: T) -> T:
     cls.__init__ = init  # type: ignore[misc]
     cls.__init_subclass__ = _final(cls)  # type: ignore[assignment]
     return cls
+
+
+# --- pickling and copying of the hand-written immutable classes --------------------------------
+def _slot_names(cls: type) -> list[str]:
+    names: list[str] = []
+    for klass in cls.__mro__:
+        slots = klass.__dict__.get("__slots__", ())
+        for name in (slots,) if isinstance(slots, str) else slots:
+            if name not in ("__dict__", "__weakref__") and name not in names:
+                names.append(name)
+    return names
+
+
+def _rebuild_slots(cls: type, state: tuple[tuple[str, Any], ...]) -> Any:
+    obj = object.__new__(cls)
+    for name, value in state:
+        object.__setattr__(obj, name, value)
+    return obj
+
+
+def reduce_slots(self: Any) -> tuple[Any, tuple[type, tuple[tuple[str, Any], ...]]]:
+    """``__reduce__`` of an immutable slotted class whose ``__setattr__`` refuses every
+    write (Body, the drag and lift models, Validity, Spin, EarthRotation): pickle and
+    ``copy`` rebuild it slot by slot, as its constructor filled it, without running the
+    constructor's checks again (the values passed them when the object was made)."""
+    state = tuple((name, getattr(self, name)) for name in _slot_names(type(self))
+                  if hasattr(self, name))
+    return _rebuild_slots, (type(self), state)

@@ -1,0 +1,54 @@
+"""Every value object survives pickle and copy: a sweep's worker processes, a user's
+multiprocessing pool or ``copy.deepcopy`` get an equal object that flies the same."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+
+import numpy as np
+import pytest
+
+import ballistica as bl
+from ballistica import presets
+from ballistica.environment import EarthRotation
+
+
+def _roundtrips(obj):
+    return [pickle.loads(pickle.dumps(obj)), copy.copy(obj), copy.deepcopy(obj)]
+
+
+@pytest.mark.parametrize("name", presets.names())
+def test_every_preset_body_pickles_and_flies_the_same(name):
+    body = presets.get(name)
+    launch = bl.Launch(speed="30 m/s", angle="20 deg", height="1 m")
+    ref = bl.fly(launch, body, raise_on_failure=False)
+    for twin in _roundtrips(body):
+        assert type(twin) is type(body) and twin == body and hash(twin) == hash(body)
+        assert twin.drag == body.drag and twin.drag.validity == body.drag.validity
+        traj = bl.fly(launch, twin, raise_on_failure=False)
+        np.testing.assert_array_equal(traj.si.y, ref.si.y)
+
+
+def test_spin_earth_rotation_and_the_objects_around_them_pickle():
+    spin = bl.Spin(rate="2500 rpm", axis="topspin")
+    launch = bl.Launch(speed="30 m/s", angle="5 deg", height="2.5 m", spin=spin)
+    env = bl.Environment(earth_rotation=EarthRotation(latitude="51 deg", bearing="30 deg"))
+    events = (bl.CrossesPlane(x="12 m"), bl.Ground())
+    for obj in (spin, launch, env, env.earth_rotation, events, bl.ConstantCd(0.5),
+                bl.drag.table("rough-sphere")):
+        for twin in _roundtrips(obj):
+            assert twin == obj
+    body = presets.get("tennis-ball")
+    ref = bl.fly(launch, body, env, events)
+    twin = bl.fly(*pickle.loads(pickle.dumps((launch, body, env, events))))
+    np.testing.assert_array_equal(twin.si.y, ref.si.y)
+
+
+def test_a_copy_is_still_immutable():
+    body = copy.deepcopy(presets.get("tennis-ball"))
+    with pytest.raises(AttributeError):
+        body.mass = "1 kg"
+    spin = pickle.loads(pickle.dumps(bl.Spin(rate="100 rpm", axis="backspin")))
+    with pytest.raises(AttributeError):
+        spin.rate = 0
