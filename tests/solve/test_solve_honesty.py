@@ -267,15 +267,18 @@ def test_max_total_steps_is_checked():
 
 
 def test_an_answer_no_re_flight_could_verify_is_flagged_with_an_infinite_error():
-    """Found by the fuzz suite: a golf ball aimed 733 m down with max_steps=600 and 20
-    trial flights; the answer is found but its re-flights at tighter tolerances cannot
-    be flown within those limits: the miss is the search flight's, its error estimate
-    infinite, and the answer flagged (docs/errors.md)."""
-    from ballistica import presets
-
-    _, answer = solve.aim_point(target=("1.0 m", "-733.0 m"), speed="22.0 m/s",
-                                body=presets.get("golf-ball"), height="3.0 m", max_steps=600,
-                                max_evaluations=20)
+    """(Found by the fuzz suite on a golf ball aimed 733 m down with max_steps=600.)  A
+    budget one step short of what the whole solve takes lets the search find its answer
+    but not finish the re-flight that verifies it: the miss is then the search flight's
+    own, its error estimate infinite, and the answer flagged (docs/errors.md)."""
+    body = bl.Body(mass="57 g", diameter="6.7 cm", drag=bl.ConstantCd(0.55))
+    args = (("20 m", "1 m"), "30 m/s", body, None)
+    full = AimProblem(*args, height="2.5 m")
+    verified = full.angles(branch="flat")[0]
+    assert verified.meets_tolerance and math.isfinite(verified.miss_error.m)
+    short = AimProblem(*args, height="2.5 m", max_total_steps=full.steps - 1)
+    answer = short.angles(branch="flat")[0]
     assert answer.miss_error.m == math.inf and not answer.meets_tolerance
-    assert math.isfinite(answer.miss.m) and answer.miss.m < 1e-6
+    assert math.isfinite(answer.miss.m) and abs(answer.miss.m) < 1e-6
+    assert answer.angle.m_as("deg") == pytest.approx(verified.angle.m_as("deg"), abs=1e-6)
     assert answer.as_si_dict()["miss_error_m"] == math.inf
