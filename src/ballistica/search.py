@@ -34,6 +34,7 @@ from .body import Body
 from .core import inverse as inv
 from .core import kinematics as kin
 from .core import layout as lay
+from .core import rhs
 from .core import roots
 from .core import status as cs
 from .core._jit import jit
@@ -225,29 +226,148 @@ def _verify(x, vary, fixed, static, index, scratch, iout):
     return err, flown
 
 
+# --- the flat branch: drop-model steps from a drag-corrected start -----------------------------
+FINE_FRACTION = 1e-4  #: the flat search aims at a miss this fraction of ftol ...
+NOISE_FRACTION = 0.01  #: ... or this fraction of rtol times the distance (the flights' noise)
+STALL = 0.1  #: a model step that leaves more than this of the miss has met the flights' noise
+
+
+@jit
+def _drag_rate(theta, speed, static, index, scratch):
+    """k [1/m]: the air's deceleration along the velocity of the launch at ``theta``
+    divided by the speed squared (rho C_D A / (2 m) in still air; the wind, spin drag
+    and a table's C_D at the launch as the right-hand side has them).  Lift and the
+    rotating frame's terms are perpendicular to the velocity (or negligible) and drop
+    out of the projection.  Uses the scratch's start row (every flight rewrites it)."""
+    cap, cap_ev = index[lay.I_CAPACITY], index[lay.I_EVENT_CAPACITY]
+    start, _, _ = lay.scratch_parts(scratch, cap, cap_ev)
+    inv.launch_state(theta, inv.VARY_ANGLE, speed, lay.aim_view(scratch).launch, start)
+    rate = np.empty(lay.N_STATE)
+    rhs.rhs(0.0, start[1:], lay.problem_view(static, index, start), rate)
+    vx = start[1 + lay.S_VELOCITY]
+    vy = start[2 + lay.S_VELOCITY]
+    vz = start[3 + lay.S_VELOCITY]
+    along = (rate[lay.S_VELOCITY] * vx + (rate[lay.S_VELOCITY + 1] + static[lay.P_GRAVITY]) * vy
+             + rate[lay.S_VELOCITY + 2] * vz)
+    return -along / (speed * speed * speed)
+
+
+# The drop model of the flat search.  With t = tan(theta), X the target's distance and
+# lift = launch height - target height, the miss is m = lift + X t - G (1 + t^2), where
+# G (1 + t^2) is how far the path has fallen below the launch line at X.  In a vacuum
+# G = g X^2 / (2 v^2) for every angle (seed Eq. 17); with drag G is larger and varies
+# slowly with the angle, so the model's root with G fitted to the flights is a much
+# better next angle than a secant step.
+
+@jit
+def _drop_of(lift, distance, theta, miss):
+    """(t, G): the drop model fitted to one flight at ``theta`` that missed by ``miss``."""
+    t = math.tan(theta)
+    return t, (lift + distance * t - miss) / (1.0 + t * t)
+
+
+@jit
+def _drop_root(lift, distance, g):
+    """The flat root t of the drop model with G = ``g`` constant: the smaller root of
+    G t^2 - X t + (G - lift) = 0, t = 2 (G - lift) / (X + sqrt(X^2 - 4 G (G - lift)))
+    (also for G <= 0); NaN when there is none (out of the model's reach)."""
+    disc = distance * distance - 4.0 * g * (g - lift)
+    if not disc >= 0.0:
+        return math.nan
+    return 2.0 * (g - lift) / (distance + math.sqrt(disc))
+
+
+@jit
+def _drop_root2(lift, distance, ta, ga, tb, gb):
+    """The root near ``tb`` of the drop model with G linear in t through (ta, ga) and
+    (tb, gb), by Newton's method on the cubic from tb; NaN where the model does not
+    rise (the caller then takes a secant step)."""
+    if ta == tb:
+        return math.nan
+    gamma = (gb - ga) / (tb - ta)
+    x = tb
+    for _ in range(8):
+        gx = gb + gamma * (x - tb)
+        rate = distance - gamma * (1.0 + x * x) - 2.0 * x * gx
+        if not rate > 0.0:
+            return math.nan
+        step = (lift + distance * x - gx * (1.0 + x * x)) / rate
+        x -= step
+        if abs(step) <= 4.0 * 2.220446049250313e-16 * abs(x):
+            break
+    return x
+
+
+@jit
+def _angle_at(theta, t, t_next):
+    """The angle of tangent ``t_next`` as theta + atan((t_next - t) / (1 + t t_next))
+    (t = tan(theta)): a small step keeps the bits of theta."""
+    return theta + math.atan((t_next - t) / (1.0 + t * t_next))
+
+
+@jit
+def _flat_start(guess, speed, static, index, scratch):
+    """The first angle of the flat search: the vacuum flat angle ``guess`` where no drag
+    acts; with drag, the flat-fire angle: the drop model's root with
+    G = g X^2 / (2 v^2) F(2 k X), F(z) = 2 (e^z - 1 - z) / z^2, the drop of a flat path
+    whose horizontal speed decays as v cos(theta) e^(-k x) (k from :func:`_drag_rate` at
+    the guess).  The vacuum angle where that has no root."""
+    if static[lay.P_DRAG_KIND] == 0.0:
+        return guess
+    k = _drag_rate(guess, speed, static, index, scratch)
+    if not (k > 0.0 and math.isfinite(k)):
+        return guess
+    aim = lay.aim_view(scratch)
+    distance = aim.target[lay.T_DISTANCE]
+    z = 2.0 * k * distance
+    f = 2.0 * (math.expm1(z) - z) / (z * z) if z > 1e-3 else 1.0 + z / 3.0 + z * z / 12.0
+    g = static[lay.P_GRAVITY] * distance * distance / (2.0 * speed * speed) * f
+    t = _drop_root(aim.launch[lay.L_Y0] - aim.target[lay.T_HEIGHT], distance, g)
+    return math.atan(t) if math.isfinite(t) else guess
+
+
 @jit
 def _flat_root(guess, slope, speed, static, index, scratch, iout):
-    """The root on the rising branch of m, searched from ``guess`` (e.g. the vacuum
-    angle) with ``slope`` an estimate of dm/dtheta > 0 there.
+    """The root on the rising branch of m, searched from ``guess`` (the vacuum flat
+    angle) with ``slope`` the vacuum dm/dtheta there (> 0).
 
-    A Newton step with that slope, then secant steps.  The branch is proven either by
-    a bracket with the negative miss below and the positive above (then Brent's method
-    finishes), or, when the secant steps converge without crossing, by a positive
-    secant slope over the last two angles no more than SECANT_PROOF apart (so it
-    measures dm/dtheta at the root).  As soon as m stops rising along the way the
-    search gives up (INV_NO_BRACKET) and the caller falls back to a global scan: it
-    never returns a root of the other branch.
+    The first flight is at :func:`_flat_start` (the flat-fire angle with drag, the
+    vacuum angle without); each next angle is the root of the drop model fitted to
+    the latest flight (:func:`_drop_root`), then to the latest two
+    (:func:`_drop_root2`), or a secant step where the model has no root.  The branch is
+    proven either by a bracket with the negative miss below and the positive above, or
+    by a positive secant slope over the last two angles no more than SECANT_PROOF apart
+    (so it measures dm/dtheta at the root); a model step out of the bracket hands over
+    to Brent's method.  As soon as m stops rising along the way the search gives up
+    (INV_NO_BRACKET) and the caller falls back to a global scan: it never returns a
+    root of the other branch.
+
+    It returns a proven angle with |m| <= ftol that is as good as the flights tell:
+    |m| <= max(FINE_FRACTION ftol, NOISE_FRACTION rtol X), or the last step left more
+    than STALL of the miss (it met the flights' noise).  (The start alone is kept when
+    it hits within ftol and is the vacuum angle, or within that fine miss.)  The step
+    that gets inside ftol usually overshoots it by orders of magnitude, so that costs
+    no flight more than stopping at ftol would.
     """
     ftol, max_evals = scratch[_FTOL], scratch[_MAX_EVALS]
+    aim = lay.aim_view(scratch)
+    distance = aim.target[lay.T_DISTANCE]
+    lift = aim.launch[lay.L_Y0] - aim.target[lay.T_HEIGHT]
+    fine = max(FINE_FRACTION * ftol,
+               NOISE_FRACTION * lay.controls_view(static, index).ctl[lay.C_RTOL] * distance)
     limit = inv.ANGLE_LIMIT
-    a = min(max(guess, -limit), limit)
+    a = min(max(_flat_start(guess, speed, static, index, scratch), -limit), limit)
     code = inv.miss_at(a, inv.VARY_ANGLE, speed, static, index, scratch, iout)
     if code != cs.EVENT:
         return inv.INV_FLIGHT_FAILED, a
     fa = scratch[_MISS]
-    if abs(fa) <= ftol:  # the guess (the vacuum flat angle) already hits: drag is negligible
+    if abs(fa) <= ftol and (a == guess or abs(fa) <= fine):
         return inv.INV_OK, a
-    b = a - fa / slope
+    ta, ga = _drop_of(lift, distance, a, fa)
+    t_next = _drop_root(lift, distance, ga)
+    b = _angle_at(a, ta, t_next) if math.isfinite(t_next) else a - fa / slope
+    bracket = False
+    lo, flo, hi, fhi = a, fa, a, fa
     for _ in range(40):
         b = min(max(b, -limit), limit)
         if b == a or scratch[_EVALS] >= max_evals:
@@ -256,20 +376,76 @@ def _flat_root(guess, slope, speed, static, index, scratch, iout):
         if code != cs.EVENT:
             return inv.INV_FLIGHT_FAILED, b
         fb = scratch[_MISS]
-        if (fa < 0.0) != (fb < 0.0) or fb == 0.0:
+        if bracket:  # b lies inside the bracket: it replaces the end of its sign
+            if fb < 0.0:
+                lo, flo = b, fb
+            else:
+                hi, fhi = b, fb
+        elif (fa < 0.0) != (fb < 0.0) or fb == 0.0:
             lo, flo, hi, fhi = (a, fa, b, fb) if a < b else (b, fb, a, fa)
             if not (flo <= 0.0 <= fhi):  # a falling crossing: the other branch
                 return inv.INV_NO_BRACKET, b
-            return _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
-                                   scratch, iout)
+            bracket = True
         secant = (fb - fa) / (b - a)
         if not secant > 0.0:  # m does not rise here: not (or no longer) the flat branch
             return inv.INV_NO_BRACKET, b
-        if abs(fb) <= ftol and abs(b - a) <= SECANT_PROOF:
+        if abs(fb) <= ftol and (bracket or abs(b - a) <= SECANT_PROOF) \
+                and (abs(fb) <= fine or abs(fb) > STALL * abs(fa)):
             return inv.INV_OK, b
-        a, fa = b, fb
-        b = b - fb / secant
+        tb, gb = _drop_of(lift, distance, b, fb)
+        t_next = _drop_root2(lift, distance, ta, ga, tb, gb)
+        nxt = _angle_at(b, tb, t_next) if math.isfinite(t_next) else b - fb / secant
+        if bracket and not lo < nxt < hi:
+            return _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
+                                   scratch, iout)
+        a, fa, ta, ga = b, fb, tb, gb
+        b = nxt
     return inv.INV_NO_BRACKET, b
+
+
+@jit
+def _vacuum_start(distance, rise, speed, g, tolerance):
+    """(guess, slope, xtol) of the flat search to a target ``distance`` away and ``rise``
+    above the launch point: the vacuum flat angle (seed Eq. 17), dm/dtheta of the vacuum
+    miss there, X / cos^2(theta) (1 - g X tan(theta) / v^2), and the angle tolerance
+    that keeps the miss well inside ``tolerance``.  NaNs where there is no start: out
+    of the vacuum's reach, or near its edge (slope <= 0.05 X), where the global scan
+    does better."""
+    flat = kin.flat_angle_through(distance, rise, speed, g)
+    if not math.isfinite(flat):
+        return math.nan, math.nan, math.nan
+    slope = distance / math.cos(flat) ** 2 * (
+        1.0 - g * distance * math.tan(flat) / (speed * speed))
+    if slope <= 0.05 * distance:
+        return math.nan, math.nan, math.nan
+    return flat, slope, max(0.01 * tolerance / max(abs(slope), distance), _XTOL_FLOOR)
+
+
+_NO_START = -1  #: _flat_solution: no start from the vacuum angle (the caller scans)
+
+
+@jit
+def _flat_solution(speed, tolerance, static, index, scratch, iout):
+    """The flat answer in one compiled call: the start (:func:`_vacuum_start`), the search
+    (:func:`_flat_root`), the check that it closed on a root and not on a jump of the
+    miss (as ``AimProblem._closed_on_a_jump``) and the answer's verification
+    (:func:`_verify`).  Returns (status, angle, error estimate of the miss): status
+    INV_OK (the result slots hold the verification's flight), _NO_START or
+    INV_NO_BRACKET (the caller scans all angles instead), or the search's failure."""
+    aim = lay.aim_view(scratch)
+    distance = aim.target[lay.T_DISTANCE]
+    guess, slope, xtol = _vacuum_start(distance, aim.target[lay.T_HEIGHT] - aim.launch[lay.L_Y0],
+                                       speed, static[lay.P_GRAVITY], tolerance)
+    if math.isnan(guess):
+        return _NO_START, math.nan, math.nan
+    scratch[_XTOL] = xtol
+    code, angle = _flat_root(guess, slope, speed, static, index, scratch, iout)
+    if code != inv.INV_OK:
+        return code, angle, math.nan
+    if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
+        return inv.INV_NO_BRACKET, angle, math.nan
+    return inv.INV_OK, angle, _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch,
+                                      iout)[0]
 
 
 @jit
@@ -391,11 +567,10 @@ class Workspace:
         self.crossings += 1
         return _bracketed_root(a, fa, b, fb, vary, fixed, *self.arrays)
 
-    def flat_root(self, guess: float, slope: float, speed: float,
-                  xtol: float) -> tuple[int, float]:
-        self.settings[lay.X_XTOL] = xtol
+    def flat_solution(self, speed: float, tolerance: float) -> tuple[int, float, float]:
+        """:func:`_flat_solution`: (status, angle, error estimate of the miss)."""
         self.crossings += 1
-        return _flat_root(guess, slope, speed, *self.arrays)
+        return _flat_solution(speed, tolerance, *self.arrays)
 
     def best_reach(self, lo: float, hi: float, vary: int, fixed: float,
                    xtol: float) -> tuple[int, float, float]:
@@ -635,10 +810,6 @@ class AimProblem:
         answer meets it with room for the integrator's own error)."""
         return 0.5 * self.tolerance
 
-    def _xtol(self, slope: float) -> float:
-        # angle tolerance that keeps the miss well inside the distance tolerance
-        return max(0.01 * self.tolerance / max(abs(slope), self.x), _XTOL_FLOOR)
-
     # The lofted and global roots have no slope estimate: |dm/dtheta| ~ x / cos^2(theta)
     # grows without bound towards 90 deg (e.g. ~2e3 m/rad at 86 deg and x = 12 m), so an
     # angle tolerance from the slope x stopped Brent's method with the miss still far
@@ -753,11 +924,11 @@ class AimProblem:
         v = self._speed(speed)
         k = self._kernel(self._floor())
         found: list[AimSolution] = []
-        flat = self._flat_from_vacuum_guess(k, v) if branch != "lofted" else None
+        flat = self._flat(k, v) if branch != "lofted" else None
         if flat is not None:
-            found.append(self._solution(k, flat, fixed=v))
+            found.append(flat)
             if branch == "both":
-                lofted = self._lofted_above(k, v, flat)
+                lofted = self._lofted_above(k, v, flat._angle)
                 if lofted is not None:
                     found.append(self._solution(k, lofted, fixed=v))
         else:
@@ -765,21 +936,14 @@ class AimProblem:
         self._finish(k)
         return tuple(found)
 
-    def _flat_from_vacuum_guess(self, k: Workspace, v: float) -> float | None:
-        flat_v, _ = kin.angles_through(self.x, self.y - self.height, v, self.gravity)
-        if not math.isfinite(flat_v):
-            return None
-        slope = self.x / math.cos(flat_v) ** 2 * (
-            1.0 - self.gravity * self.x * math.tan(flat_v) / (v * v))
-        if slope <= 0.05 * self.x:  # near the edge of reach: the guess is no good
-            return None
-        code, angle = k.flat_root(float(flat_v), slope, v, self._xtol(slope))
-        if code == inv.INV_NO_BRACKET:
+    def _flat(self, k: Workspace, v: float) -> AimSolution | None:
+        """The flat answer from the vacuum angle (one compiled call,
+        :func:`_flat_solution`), verified; None where the global scan must find it."""
+        code, angle, err = k.flat_solution(v, self.tolerance)
+        if code == _NO_START or code == inv.INV_NO_BRACKET:
             return None
         self._check(code, k, "flat solution")
-        if self._closed_on_a_jump(k):
-            return None
-        return angle
+        return self._answer(k, angle, err)
 
     def _vacuum_root_in(self, k: Workspace, v: float, lo: float, hi: float) -> float | None:
         """A closed-form (vacuum) root strictly inside (lo, hi) that already hits within
@@ -974,12 +1138,13 @@ def _parallel(function):
 
 
 @jit
-def _flat_root_of_target(row, static, index, scratch, iout):
-    """One target's flat search (its target row ``row``, see ``layout.G_*``) on its own
+def _flat_solution_of_target(row, tolerance, static, index, scratch, iout):
+    """One target's flat answer (its target row ``row``, see ``layout.G_*``) on its own
     copy of a workspace's arrays: the target's slots and its two event rows (the plane at
     the distance, the floor) rewritten as ``lowering.aim_problem`` writes them, the
-    counters and the first step reset as ``Workspace.reset`` does; returns (status,
-    angle)."""
+    counters and the first step reset as ``Workspace.reset`` does, then
+    :func:`_flat_solution` as ``AimProblem.angles`` calls it; returns its (status,
+    angle, error estimate)."""
     distance, floor = row[lay.G_DISTANCE], row[lay.G_FLOOR]
     events = lay.problem_view(static, index, np.zeros(1 + lay.N_STATE)).events
     aim = lay.aim_view(scratch)
@@ -994,20 +1159,16 @@ def _flat_root_of_target(row, static, index, scratch, iout):
     for k in range(lay.N_COUNTERS):
         aim.counters[k] = 0.0
     lay.controls_view(static, index).ctl[lay.C_FIRST_STEP] = 0.0
-    aim.settings[lay.X_XTOL] = row[lay.G_XTOL]
-    return _flat_root(row[lay.G_GUESS], row[lay.G_SLOPE], row[lay.G_SPEED], static, index,
-                      scratch, iout)
+    return _flat_solution(row[lay.G_SPEED], tolerance, static, index, scratch, iout)
 
 
 def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_threads, out):
-    """For each target row i (``layout.target_rows``): the search
-    :meth:`AimProblem._flat_from_vacuum_guess` makes (``_flat_root`` from its guess with
-    its slope, speed and angle tolerance) on the workspace of target i
-    (:func:`_flat_root_of_target`), and the answer's verification (:func:`_verify`) as
-    ``AimProblem._solution`` makes it; status INV_NO_BRACKET where the search closed on
-    a jump (as ``_closed_on_a_jump``).  Chunks of targets run in parallel, each on its
-    own copy of the arrays of ``lowering.aim_problem``.  ``out`` = (status, angles,
-    results (n, N_RESULT), errors, evals), one row per target."""
+    """For each target row i (``layout.target_rows``): the flat answer
+    ``AimProblem.angles`` finds from the vacuum angle (:func:`_flat_solution`, verified)
+    on the workspace of target i (:func:`_flat_solution_of_target`).  Chunks of targets
+    run in parallel, each on its own copy of the arrays of ``lowering.aim_problem``.
+    ``out`` = (status, angles, results (n, N_RESULT), errors, evals), one row per
+    target."""
     status, angles, results, errors, evals = out
     bounds = chunk_bounds(rows.shape[0], n_threads)
     for c in numba.prange(bounds.shape[0] - 1):
@@ -1015,16 +1176,11 @@ def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_thre
         scratch = scratch0.copy()
         iout = iout0.copy()
         for i in range(bounds[c], bounds[c + 1]):
-            code, angle = _flat_root_of_target(rows[i], static, index, scratch, iout)
-            errors[i] = math.nan
-            if code == inv.INV_OK:
-                if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
-                    code = inv.INV_NO_BRACKET
-                else:
-                    errors[i] = _verify(angle, inv.VARY_ANGLE, rows[i][lay.G_SPEED], static,
-                                        index, scratch, iout)[0]
+            code, angle, err = _flat_solution_of_target(rows[i], tolerance, static, index,
+                                                        scratch, iout)
             status[i] = code
             angles[i] = angle
+            errors[i] = err
             for k in range(lay.N_RESULT):
                 results[i, k] = scratch[lay.A_RESULT + k]
             evals[i] = scratch[lay.A_COUNTERS + lay.C_EVALS]
@@ -1068,13 +1224,12 @@ def _fill_columns(columns: dict[str, np.ndarray], j: np.ndarray, angle: np.ndarr
 class _TargetBatch:
     """Many targets (x[i], y[i]) at speed[i] (SI arrays) for one launcher, body and
     environment, set up as :class:`AimProblem` sets up one (checks included): each
-    target's vacuum angles, its flat search's start and slope, its angle tolerance and
-    floor; ``ok`` marks the targets whose search the batch can start."""
+    target's vacuum angles and floor; ``ok`` marks the targets the batch searches (all
+    valid ones: a target whose search needs the global scan is handed back to
+    :class:`AimProblem` by the compiled search's status)."""
 
     def __init__(self, x: Any, y: Any, speed: Any, body: Body | None,
                  environment: Environment | None, options: dict[str, Any]):
-        from .units import Q_
-
         x, y, speed = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
                                           np.asarray(speed, dtype=float))
         self.x, self.y, self.speed = (np.ascontiguousarray(a).reshape(-1) for a in (x, y, speed))
@@ -1085,8 +1240,7 @@ class _TargetBatch:
             return
         probe = self.probe = self.problem(0)
         g = probe.gravity
-        self.guess, self.slope, self.xtol, self.floor, self.vacuum_flat, self.vacuum_lofted = (
-            np.full(n, math.nan) for _ in range(6))
+        self.floor, self.vacuum_flat, self.vacuum_lofted = (np.full(n, math.nan) for _ in range(3))
         for i in range(n):
             xi, yi, vi = float(self.x[i]), float(self.y[i]), float(self.speed[i])
             if not (xi > 0.0 and math.isfinite(yi) and vi > 0.0 and math.isfinite(vi)):
@@ -1096,14 +1250,7 @@ class _TargetBatch:
             self.floor[i] = min(yi, probe.height) - max(xi, 10.0)
             flat_v, lofted_v = kin.angles_through(xi, yi - probe.height, vi, g)
             self.vacuum_flat[i], self.vacuum_lofted[i] = float(flat_v), float(lofted_v)
-            if not math.isfinite(flat_v):
-                continue
-            slope = xi / math.cos(flat_v) ** 2 * (1.0 - g * xi * math.tan(flat_v) / (vi * vi))
-            if slope <= 0.05 * xi:
-                continue
-            self.guess[i], self.slope[i] = float(flat_v), slope
-            self.xtol[i] = max(0.01 * probe.tolerance / max(abs(slope), xi), _XTOL_FLOOR)
-            self.ok[i] = True
+        self.ok[:] = True
 
     def problem(self, i: int) -> AimProblem:
         """Target i's own AimProblem (the single solver)."""
@@ -1122,8 +1269,7 @@ class _TargetBatch:
                                       float(self.floor[first]), o["method"], probe._rtol,
                                       probe._atol, o["max_steps"])
         Workspace(arrays).reset(probe._ftol, o["max_evaluations"], float(probe.max_total_steps))
-        rows = lay.target_rows(self.guess[idx], self.slope[idx], self.speed[idx],
-                               self.xtol[idx], self.x[idx], self.y[idx], self.floor[idx],
+        rows = lay.target_rows(self.speed[idx], self.x[idx], self.y[idx], self.floor[idx],
                                self.vacuum_flat[idx], self.vacuum_lofted[idx])
         return arrays, rows
 
@@ -1203,11 +1349,10 @@ _NEEDS_SINGLE = 1  #: a target whose search must be run by AimProblem itself
 
 
 @jit
-def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
-    """Verify the answer ``angle`` (:func:`_verify`); if its verified miss meets
-    ``tolerance``, write (angle, its result slots, the error estimate) into ``out`` and
-    return True, else False (the single solver returns it flagged)."""
-    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+def _stored_if_met(angle, err, tolerance, scratch, out):
+    """If the verified miss in the result slots (error estimate ``err``) meets
+    ``tolerance``, write (angle, the result slots, err) into ``out`` and return True,
+    else False (the single solver returns it flagged)."""
     if abs(scratch[_MISS]) + err > tolerance:
         return False
     out[0] = angle
@@ -1215,6 +1360,14 @@ def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
         out[1 + k] = scratch[lay.A_RESULT + k]
     out[1 + lay.N_RESULT] = err
     return True
+
+
+@jit
+def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
+    """Verify the answer ``angle`` (:func:`_verify`) and store it as
+    :func:`_stored_if_met` does."""
+    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+    return _stored_if_met(angle, err, tolerance, scratch, out)
 
 
 @jit
@@ -1229,11 +1382,10 @@ def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out
         flat_out[k] = math.nan
         lofted_out[k] = math.nan
     speed = row[lay.G_SPEED]
-    code, flat = _flat_root_of_target(row, static, index, scratch, iout)
-    miss = scratch[_MISS]
-    if code != inv.INV_OK or abs(miss) > max(100.0 * tolerance, _JUMP_MISS):
+    code, flat, err = _flat_solution_of_target(row, tolerance, static, index, scratch, iout)
+    if code != inv.INV_OK:
         return _NEEDS_SINGLE
-    if not _verified_into(flat, speed, tolerance, static, index, scratch, iout, flat_out):
+    if not _stored_if_met(flat, err, tolerance, scratch, flat_out):
         return _NEEDS_SINGLE  # the single solver flags it
     limit = inv.ANGLE_LIMIT
     scratch[_XTOL] = 1e-10

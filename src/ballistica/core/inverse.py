@@ -83,15 +83,10 @@ def target_events(launch: np.ndarray, target: np.ndarray) -> np.ndarray:
 
 
 @kernel
-def miss_at(x, vary, fixed, static, index, scratch, iout):
-    """Fly with the varied quantity at ``x`` (angle or speed) and the other at
-    ``fixed``; write the miss (or the range) and the state at the plane (or the floor)
-    into the aim's result slots of ``scratch``.  Returns the flight's status
-    (st.EVENT when fine)."""
-    cap, cap_ev = index[I_CAPACITY], index[I_EVENT_CAPACITY]
-    aim = lay.aim_view(scratch)
-    start, out, work = lay.scratch_parts(scratch, cap, cap_ev)
-    launch, target, result, counters = aim.launch, aim.target, aim.result, aim.counters
+def launch_state(x, vary, fixed, launch, start):
+    """Write the start row [t0 | y0] of a trial launch into ``start``: the varied
+    quantity at ``x`` (angle or speed, as :func:`miss_at`) and the other at ``fixed``,
+    from the launch slots L_* (position, azimuth, spin)."""
     angle = x if vary == VARY_ANGLE else fixed
     speed = fixed if vary == VARY_ANGLE else x
     psi = launch[L_AZIMUTH]
@@ -108,6 +103,20 @@ def miss_at(x, vary, fixed, static, index, scratch, iout):
     y0[S_VELOCITY + 2] = speed * c * math.sin(psi)
     for i in range(3):
         y0[S_SPIN + i] = launch[L_SPIN + i]
+
+
+@kernel
+def miss_at(x, vary, fixed, static, index, scratch, iout):
+    """Fly with the varied quantity at ``x`` (angle or speed) and the other at
+    ``fixed``; write the miss (or the range) and the state at the plane (or the floor)
+    into the aim's result slots of ``scratch``.  Returns the flight's status
+    (st.EVENT when fine)."""
+    cap, cap_ev = index[I_CAPACITY], index[I_EVENT_CAPACITY]
+    aim = lay.aim_view(scratch)
+    start, out, work = lay.scratch_parts(scratch, cap, cap_ev)
+    launch, target, result, counters = aim.launch, aim.target, aim.result, aim.counters
+    psi = launch[L_AZIMUTH]
+    launch_state(x, vary, fixed, launch, start)
     output = lay.output_view(out, iout, cap, cap_ev, False)
     controls = lay.controls_view(static, index)
     # the search's budget of attempted steps (all its flights together) caps this flight

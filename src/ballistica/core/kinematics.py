@@ -16,6 +16,8 @@ import math
 
 import numpy as np
 
+from ._jit import kernel
+
 #: Relative slack (in units of machine epsilon times the size of the terms) below
 #: which a negative discriminant in :func:`angles_through` is taken as round-off.
 _ENVELOPE_SLACK = 8.0 * np.finfo(float).eps
@@ -218,6 +220,20 @@ def angles_through(x, y, speed, g):
         disc = np.where(np.abs(disc) <= _ENVELOPE_SLACK * scale, 0.0, disc)
     root = _sqrt_or_nan(disc)
     return _atan2(v2 - root, g * x), _atan2(v2 + root, g * x)
+
+
+@kernel
+def flat_angle_through(x, y, speed, g):
+    """The flat angle of :func:`angles_through` for floats, compiled (the inverse
+    solvers start their compiled searches from it): the same operations in the same
+    order, so the same bits as ``angles_through(x, y, speed, g)[0]`` (a test checks)."""
+    v2 = speed * speed
+    disc = v2 * v2 - g * (g * x * x + 2.0 * y * v2)
+    scale = v2 * v2 + g * g * x * x + 2.0 * g * abs(y) * v2
+    if abs(disc) <= _ENVELOPE_SLACK * scale:
+        disc = 0.0
+    root = math.sqrt(disc) if disc >= 0.0 else math.nan
+    return math.atan2(v2 - root, g * x)
 
 
 def max_height_at(x, speed, g):

@@ -141,12 +141,10 @@ N_SETTINGS = 4
 N_AIM = A_SETTINGS + N_SETTINGS
 
 # --- target rows of a batched aim (ballistica.search: many targets' searches at once) ------
-#: the start of its search (vacuum flat angle [rad], slope dm/dtheta there [m/rad]), its
-#: speed [m/s] and angle tolerance [rad], the target (distance, height, floor [m]) and
-#: the vacuum flat and lofted angles [rad] (NaN where there is none)
-(G_GUESS, G_SLOPE, G_SPEED, G_XTOL, G_DISTANCE, G_HEIGHT, G_FLOOR, G_VACUUM_FLAT,
- G_VACUUM_LOFTED) = range(9)
-N_TARGET_ROW = 9
+#: its speed [m/s], the target (distance, height, floor [m]) and the vacuum flat and
+#: lofted angles [rad] (NaN where there is none)
+G_SPEED, G_DISTANCE, G_HEIGHT, G_FLOOR, G_VACUUM_FLAT, G_VACUUM_LOFTED = range(6)
+N_TARGET_ROW = 6
 
 
 # --- named views -------------------------------------------------------------------------------
@@ -424,12 +422,12 @@ scratch_parts = view(_scratch_parts)
 
 
 # --- plain-Python helpers for the lowering step -------------------------------------------------
-def target_rows(guess, slope, speed, xtol, distance, height, floor, vacuum_flat=None,
+def target_rows(speed, distance, height, floor, vacuum_flat=None,
                 vacuum_lofted=None) -> np.ndarray:
     """Target rows (n, N_TARGET_ROW) of a batched aim from 1-D arrays (see G_*)."""
-    n = np.shape(guess)[0]
+    n = np.shape(speed)[0]
     rows = np.full((n, N_TARGET_ROW), np.nan)
-    for slot, column in ((G_GUESS, guess), (G_SLOPE, slope), (G_SPEED, speed), (G_XTOL, xtol),
+    for slot, column in ((G_SPEED, speed),
                          (G_DISTANCE, distance), (G_HEIGHT, height), (G_FLOOR, floor),
                          (G_VACUUM_FLAT, vacuum_flat), (G_VACUUM_LOFTED, vacuum_lofted)):
         if column is not None:
