@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import threading
 import warnings
-from typing import Any, Sequence
+from typing import Any, NamedTuple, Sequence
 
 import numba
 import numpy as np
@@ -513,6 +513,17 @@ def _lofted_root(flat, speed, vac1, vac2, root_xtol, static, index, scratch, iou
 
 
 # --- the workspace ---------------------------------------------------------------------------
+@jit
+def _reset(ftol, max_evaluations, max_total_steps, static, index, scratch, iout):
+    """:meth:`Workspace.reset` (compiled: five numpy item writes from Python cost more)."""
+    for k in range(lay.N_COUNTERS):
+        scratch[lay.A_COUNTERS + k] = 0.0
+    lay.controls_view(static, index).ctl[lay.C_FIRST_STEP] = 0.0
+    scratch[_FTOL] = ftol
+    scratch[_MAX_EVALS] = max_evaluations
+    scratch[_MAX_TOTAL_STEPS] = max_total_steps
+
+
 class Workspace:
     """The buffers of one geometry's searches and named views of them."""
 
@@ -533,11 +544,7 @@ class Workspace:
     def reset(self, ftol: float, max_evaluations: int, max_total_steps: float) -> None:
         """Start a new search: ``max_evaluations`` flights and ``max_total_steps``
         attempted steps (what the solve has left), the first step estimated afresh."""
-        self.counters[:] = 0.0
-        self._ctl[lay.C_FIRST_STEP] = 0.0
-        self.settings[lay.X_FTOL] = ftol
-        self.settings[lay.X_MAX_EVALS] = max_evaluations
-        self.settings[lay.X_MAX_TOTAL_STEPS] = max_total_steps
+        _reset(float(ftol), float(max_evaluations), float(max_total_steps), *self.arrays)
 
     @property
     def steps(self) -> int:
@@ -615,6 +622,85 @@ def _length(value: QuantityLike, field: str) -> float:
     return to_si(value, "length", field)
 
 
+class _AimSetup(NamedTuple):
+    """An AimProblem's arguments validated and lowered to SI (immutable: shared by the
+    problems built from equal arguments)."""
+
+    x: float
+    y: float
+    height: float
+    speed: float | None
+    tolerance: float
+    azimuth: float
+    spin: Spin | None
+    spin_vector: np.ndarray | None  #: read-only
+    force: lowering.ForceModel
+    rtol: float
+    atol: float
+    kernel_key: tuple  #: what its workspaces are built from (see AimProblem._kernel)
+    floor: float       #: m, the floor of its miss flights
+
+
+def _aim_setup(target: Any, speed: Any, body: Any, environment: Any, gravity: Any, height: Any,
+               azimuth: Any, tolerance: Any, method: Any, rtol: Any, atol: Any, max_steps: Any,
+               max_evaluations: Any, max_total_steps: Any, spin: Any) -> _AimSetup:
+    """Validate and lower an AimProblem's arguments (each refused with the field named)."""
+    environment = environment_from(environment, gravity)
+    x, y = analytic.target_si(target)
+    h = _length(height, "height")
+    v = None if speed is None else _launch_speed(speed)
+    tol = _length(tolerance, "tolerance")
+    if not tol > 0.0:
+        raise InputError("tolerance", tolerance, "a miss distance > 0 m, e.g. '1e-6 m'")
+    rtol, atol = check_solver_options(method, rtol, atol, max_steps)
+    limits.integer(max_evaluations, "max_evaluations", 10, limits.MAX_EVALUATIONS)
+    limits.integer(max_total_steps, "max_total_steps", 1, limits.MAX_TOTAL_STEPS)
+    psi = to_si(azimuth, "angle", "azimuth")
+    spin = Spin.from_spec(spin, "spin")
+    if spin is not None and spin.axis == "gyro":
+        raise InputError("spin.axis", "gyro", "backspin, topspin, sidespin-right, "
+                         "sidespin-left or a vector: a gyro axis follows the launch angle, "
+                         "which a search varies")
+    spin_vector = None if spin is None else spin.vector(0.0, psi)
+    if spin_vector is not None:
+        spin_vector.setflags(write=False)
+    force = lowering.force_model(body, environment)
+    # workspaces are shared by problems of the same geometry (per thread, see _kernel);
+    # the force model stands for body and environment (one per equal pair)
+    kernel_key = (x, y, h, psi, method, max_steps, rtol, atol, force, spin)
+    return _AimSetup(x, y, h, v, tol, psi, spin, spin_vector, force, rtol, atol, kernel_key,
+                     min(y, h) - max(x, 10.0))
+
+
+_SETUPS: dict[tuple, _AimSetup] = {}  #: setups by their arguments (of plain types)
+_SETUPS_SIZE = 256  # the oldest entry goes first when full
+_NUMBER = (float, int)
+
+
+def _setup_key(target: Any, speed: Any, body: Any, environment: Any, gravity: Any, height: Any,
+               azimuth: Any, tolerance: Any, method: Any, rtol: Any, atol: Any,
+               max_steps: Any, max_evaluations: Any, max_total_steps: Any,
+               spin: Any) -> tuple | None:
+    """The key under which an AimProblem's setup is remembered, or None (not
+    remembered): only arguments of plain types, whose equal values validate and lower
+    alike: quantities as strings, a str method, int or float tolerances, int budgets,
+    a Body and an Environment (immutable, compared by value) or None.  The types of the
+    numbers are part of the key."""
+    if not (type(target) in (tuple, list) and len(target) == 2 and type(target[0]) is str
+            and type(target[1]) is str and (speed is None or type(speed) is str)
+            and type(height) is str and type(azimuth) is str and type(tolerance) is str
+            and (gravity is None or type(gravity) is str) and (spin is None or type(spin) is str)
+            and type(method) is str and type(rtol) in _NUMBER and type(atol) in _NUMBER
+            and type(max_steps) is int and type(max_evaluations) is int
+            and type(max_total_steps) is int
+            and (body is None or isinstance(body, Body))
+            and (environment is None or isinstance(environment, Environment))):
+        return None
+    return (target[0], target[1], speed, height, azimuth, tolerance, gravity, spin, method,
+            rtol, atol, max_steps, max_evaluations, max_total_steps, type(rtol), type(atol),
+            body, environment)
+
+
 def _solve_call(method: Any) -> Any:
     """A public search of AimProblem: one solve call, whose flights together attempt at
     most ``max_total_steps`` steps (searches it makes itself share that budget)."""
@@ -652,37 +738,28 @@ class AimProblem:
                  max_steps: int = DEFAULT_MAX_STEPS,
                  max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
                  max_total_steps: int = DEFAULT_MAX_TOTAL_STEPS, spin: Any = None):
-        environment = environment_from(environment, gravity)
-        x, y = analytic.target_si(target)
-        h = _length(height, "height")
-        self.speed = None if speed is None else _launch_speed(speed)
-        tol = _length(tolerance, "tolerance")
-        if not tol > 0.0:
-            raise InputError("tolerance", tolerance, "a miss distance > 0 m, e.g. '1e-6 m'")
-        rtol, atol = check_solver_options(method, rtol, atol, max_steps)
-        limits.integer(max_evaluations, "max_evaluations", 10, limits.MAX_EVALUATIONS)
-        limits.integer(max_total_steps, "max_total_steps", 1, limits.MAX_TOTAL_STEPS)
+        key = _setup_key(target, speed, body, environment, gravity, height, azimuth, tolerance,
+                         method, rtol, atol, max_steps, max_evaluations, max_total_steps, spin)
+        setup = None if key is None else _SETUPS.get(key)
+        if setup is None:
+            setup = _aim_setup(target, speed, body, environment, gravity, height, azimuth,
+                               tolerance, method, rtol, atol, max_steps, max_evaluations,
+                               max_total_steps, spin)
+            if key is not None:
+                if len(_SETUPS) >= _SETUPS_SIZE:
+                    del _SETUPS[next(iter(_SETUPS))]
+                _SETUPS[key] = setup
+        (self.x, self.y, self.height, self.speed, self.tolerance, self.azimuth, self.spin,
+         self._spin_vector, self.force, self._rtol, self._atol, self._kernel_key,
+         self._floor_y) = setup
         self.max_total_steps = int(max_total_steps)
-        self._spent = 0        # attempted steps of the finished searches of this solve call
-        self._depth = 0        # nesting of public solve calls (the budget is per outer call)
-        self.x, self.y, self.height, self.tolerance = x, y, h, tol
-        self.azimuth = to_si(azimuth, "angle", "azimuth")
-        self.spin = Spin.from_spec(spin, "spin")
-        if self.spin is not None and self.spin.axis == "gyro":
-            raise InputError("spin.axis", "gyro", "backspin, topspin, sidespin-right, "
-                             "sidespin-left or a vector: a gyro axis follows the launch angle, "
-                             "which a search varies")
-        self._spin_vector = None if self.spin is None else self.spin.vector(0.0, self.azimuth)
         self.max_evaluations = max_evaluations
-        self.force = lowering.force_model(body, environment)
+        self._method = method
+        self._max_steps = max_steps
         self.gravity = self.force.gravity
         self.vacuum = self.force.drag is None
-        self._method = method
-        self._rtol, self._atol = rtol, atol
-        self._max_steps = max_steps
-        # kernels are shared by problems of the same geometry (per thread, see _kernels)
-        self._kernel_key = (x, y, h, self.azimuth, method, max_steps, rtol, atol, body,
-                            environment, self.spin)
+        self._spent = 0        # attempted steps of the finished searches of this solve call
+        self._depth = 0        # nesting of public solve calls (the budget is per outer call)
         self._last: Workspace | None = None
         self._mine: dict[tuple, Workspace] = {}  # workspaces this problem has used
 
@@ -739,7 +816,8 @@ class AimProblem:
         return 0 if self._last is None else self._last.evaluations
 
     def _floor(self) -> float:
-        return min(self.y, self.height) - max(self.x, 10.0)
+        """The floor of the miss flights (well below both launch and target)."""
+        return self._floor_y
 
     def _check(self, code: int, k: Workspace, what: str) -> None:
         if code in (inv.INV_FLIGHT_FAILED, inv.INV_MAX_EVALS) and \
@@ -788,14 +866,14 @@ class AimProblem:
         return self._answer(k, angle, err)
 
     def _answer(self, k: Workspace, angle: float, err: float) -> AimSolution:
-        r = k.result
+        r = k.result.tolist()
         v = lay.R_STATE + lay.S_VELOCITY
         vx, vy, vz = r[v], r[v + 1], r[v + 2]
         vh = math.hypot(vx, vz)
-        miss = abs(float(r[lay.R_MISS]))
-        return AimSolution(float(angle), float(r[lay.R_T]), math.sqrt(vh * vh + vy * vy),
+        miss = abs(r[lay.R_MISS])
+        return AimSolution(float(angle), r[lay.R_T], math.sqrt(vh * vh + vy * vy),
                            math.atan2(-vy, vh), miss, float(err),
-                           bool(miss + err <= self.tolerance))
+                           miss + err <= self.tolerance)
 
     def _miss(self, k: Workspace, x: float, fixed: float, vary: int = inv.VARY_ANGLE) -> float:
         """One flight: the miss with the angle (or, with VARY_SPEED, the speed) at x."""
