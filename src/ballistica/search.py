@@ -524,10 +524,19 @@ def _reset(ftol, max_evaluations, max_total_steps, static, index, scratch, iout)
     scratch[_MAX_TOTAL_STEPS] = max_total_steps
 
 
+@jit
+def _reset_flat_solution(ftol, max_evaluations, max_total_steps, speed, tolerance, static,
+                         index, scratch, iout):
+    """:func:`_reset` then :func:`_flat_solution`: a flat solve's one compiled call."""
+    _reset(ftol, max_evaluations, max_total_steps, static, index, scratch, iout)
+    return _flat_solution(speed, tolerance, static, index, scratch, iout)
+
+
 class Workspace:
     """The buffers of one geometry's searches and named views of them."""
 
-    __slots__ = ("arrays", "result", "counters", "settings", "_ctl", "_out_t", "crossings")
+    __slots__ = ("arrays", "result", "counters", "settings", "_ctl", "_out_t", "crossings",
+                 "budget")
 
     def __init__(self, arrays: lowering.AimArrays):
         self.arrays = tuple(arrays)  # (static, index, scratch, iout): what every call takes
@@ -539,11 +548,13 @@ class Workspace:
                                        int(index[lay.I_EVENT_CAPACITY]))
         self._out_t = lay._output_view(out, arrays.iout, int(index[lay.I_CAPACITY]),
                                        int(index[lay.I_EVENT_CAPACITY]), False).t
-        self.crossings = 0
+        self.crossings = 0  #: calls into compiled code (a work measure for tests)
+        self.budget = (0.0, 0.0, 0.0)  #: (ftol, flights, steps) of the search begun last
 
-    def reset(self, ftol: float, max_evaluations: int, max_total_steps: float) -> None:
+    def reset(self, ftol: float, max_evaluations: float, max_total_steps: float) -> None:
         """Start a new search: ``max_evaluations`` flights and ``max_total_steps``
         attempted steps (what the solve has left), the first step estimated afresh."""
+        self.crossings += 1
         _reset(float(ftol), float(max_evaluations), float(max_total_steps), *self.arrays)
 
     @property
@@ -575,9 +586,10 @@ class Workspace:
         return _bracketed_root(a, fa, b, fb, vary, fixed, *self.arrays)
 
     def flat_solution(self, speed: float, tolerance: float) -> tuple[int, float, float]:
-        """:func:`_flat_solution`: (status, angle, error estimate of the miss)."""
+        """Reset (to ``budget``) and :func:`_flat_solution` in one compiled call:
+        (status, angle, error estimate of the miss)."""
         self.crossings += 1
-        return _flat_solution(speed, tolerance, *self.arrays)
+        return _reset_flat_solution(*self.budget, speed, tolerance, *self.arrays)
 
     def best_reach(self, lo: float, hi: float, vary: int, fixed: float,
                    xtol: float) -> tuple[int, float, float]:
@@ -764,9 +776,11 @@ class AimProblem:
         self._mine: dict[tuple, Workspace] = {}  # workspaces this problem has used
 
     # --- workspace plumbing -----------------------------------------------------------
-    def _kernel(self, floor: float, distance: float | None = None) -> Workspace:
+    def _kernel(self, floor: float, distance: float | None = None, *,
+                reset: bool = True) -> Workspace:
         """The workspace of the searches at this floor (and target distance), reset for
-        a new search; built once per geometry and thread."""
+        a new search (or, with ``reset`` False, its ``budget`` set for the search's first
+        compiled call to reset it); built once per geometry and thread."""
         k = self._mine.get((floor, distance))
         if k is None:
             store = _workspaces()
@@ -786,7 +800,10 @@ class AimProblem:
             self._spent += self._last.steps
             self._last.counters[lay.C_STEPS] = 0.0
         # each search: max_evaluations flights; the call's steps: what is left of the budget
-        k.reset(self._ftol, self.max_evaluations, float(self.max_total_steps - self._spent))
+        k.budget = (self._ftol, float(self.max_evaluations),
+                    float(self.max_total_steps - self._spent))
+        if reset:
+            k.reset(*k.budget)
         self._last = k
         return k
 
@@ -1000,7 +1017,7 @@ class AimProblem:
         if branch not in _BRANCHES:
             raise InputError("branch", branch, "'both', 'flat' or 'lofted'")
         v = self._speed(speed)
-        k = self._kernel(self._floor())
+        k = self._kernel(self._floor(), reset=branch == "lofted")  # (else the flat call does)
         found: list[AimSolution] = []
         flat = self._flat(k, v) if branch != "lofted" else None
         if flat is not None:
