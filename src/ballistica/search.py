@@ -3,12 +3,13 @@
 The core gives one compiled miss function (:func:`ballistica.core.inverse.miss_at`:
 fly one trial launch, report how far above or below the target it passes) and a
 compiled scan of it; everything that decides *which* trial to fly next lives here:
-the Newton/secant start of the flat branch from the vacuum angle, Brent's bracketed
-root, Brent's minimiser for the best reach, the global scan, the refinement of a
-maximum, and the speed searches.  The loops that fly many trials in a row are
-compiled (``_flat_root``, ``_bracketed_root``, ``_best_reach`` below, each one
-crossing from Python into compiled code per call); the decisions between them stay in
-Python (:class:`AimProblem`).
+the flat branch's drop-model steps from a flat-fire start, Brent's bracketed root,
+Brent's minimiser for the best reach, the global scan, the refinement of a maximum,
+and the speed searches.  The loops that fly many trials in a row are compiled
+(``_flat_root``, ``_bracketed_root``, ``_best_reach`` below); a flat answer, its
+search, its checks and its verification are one compiled call
+(``_reset_flat_solution``); the decisions between searches stay in Python
+(:class:`AimProblem`).
 
 A :class:`Workspace` owns the buffers of one geometry's searches (packed by
 :func:`ballistica.lowering.aim_problem`): the problem arrays, the scratch that every
@@ -1392,7 +1393,7 @@ def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
     arrays), from one launch height and azimuth, for one body and environment.
 
     Each target's search is exactly the one ``AimProblem(...).angles(branch="flat")``
-    makes first (the Newton/secant start from the vacuum angle), run in parallel; a
+    makes first (the drop-model steps from the flat-fire start), run in parallel; a
     target whose search cannot prove its branch there (near the edge of reach, a
     headwind, a failed trial flight) is solved by ``AimProblem`` itself, one by one.
     So every answer is the single solver's.  Returns arrays: ``angle_rad``,
