@@ -345,10 +345,11 @@ def _flat_root(guess, slope, speed, static, index, scratch, iout):
 
     It returns a proven angle with |m| <= ftol that is as good as the flights tell:
     |m| <= max(FINE_FRACTION ftol, NOISE_FRACTION rtol X), or the last step left more
-    than STALL of the miss (it met the flights' noise).  (The start alone is kept when
-    it hits within ftol and is the vacuum angle, or within that fine miss.)  The step
-    that gets inside ftol usually overshoots it by orders of magnitude, so that costs
-    no flight more than stopping at ftol would.
+    than STALL of the miss (it met the flights' noise); else it takes one more step,
+    at most, and returns that flight if it stays within ftol at the same root.  (The
+    start alone is kept when it hits within ftol and is the vacuum angle, or within that
+    fine miss.)  The step that gets inside ftol usually overshoots it by orders of
+    magnitude, so the finer miss costs no flight more than stopping at ftol would.
     """
     ftol, max_evals = scratch[_FTOL], scratch[_MAX_EVALS]
     aim = lay.aim_view(scratch)
@@ -369,14 +370,21 @@ def _flat_root(guess, slope, speed, static, index, scratch, iout):
     b = _angle_at(a, ta, t_next) if math.isfinite(t_next) else a - fa / slope
     bracket = False
     lo, flo, hi, fhi = a, fa, a, fa
+    refining = False  # a is a proven answer within ftol; b is one step for a finer miss
     for _ in range(40):
         b = min(max(b, -limit), limit)
         if b == a or scratch[_EVALS] >= max_evals:
-            return inv.INV_NO_BRACKET, a
+            return (inv.INV_OK if refining else inv.INV_NO_BRACKET), a
         code = inv.miss_at(b, inv.VARY_ANGLE, speed, static, index, scratch, iout)
         if code != cs.EVENT:
             return inv.INV_FLIGHT_FAILED, b
         fb = scratch[_MISS]
+        if refining:
+            if abs(fb) <= ftol and abs(b - a) <= SECANT_PROOF:
+                # at a's proven root; in the flights' noise b is as good (and no sign of a
+                # secant this short tells anything there)
+                return inv.INV_OK, b
+            refining = False  # the step went astray: search on
         if bracket:  # b lies inside the bracket: it replaces the end of its sign
             if fb < 0.0:
                 lo, flo = b, fb
@@ -390,13 +398,16 @@ def _flat_root(guess, slope, speed, static, index, scratch, iout):
         secant = (fb - fa) / (b - a)
         if not secant > 0.0:  # m does not rise here: not (or no longer) the flat branch
             return inv.INV_NO_BRACKET, b
-        if abs(fb) <= ftol and (bracket or abs(b - a) <= SECANT_PROOF) \
-                and (abs(fb) <= fine or abs(fb) > STALL * abs(fa)):
-            return inv.INV_OK, b
+        if abs(fb) <= ftol and (bracket or abs(b - a) <= SECANT_PROOF):
+            if abs(fb) <= fine or abs(fb) > STALL * abs(fa):
+                return inv.INV_OK, b
+            refining = True  # one more step, at most
         tb, gb = _drop_of(lift, distance, b, fb)
         t_next = _drop_root2(lift, distance, ta, ga, tb, gb)
         nxt = _angle_at(b, tb, t_next) if math.isfinite(t_next) else b - fb / secant
         if bracket and not lo < nxt < hi:
+            if refining:
+                return inv.INV_OK, b
             return _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
                                    scratch, iout)
         a, fa, ta, ga = b, fb, tb, gb
