@@ -764,7 +764,12 @@ class AimProblem:
                  max_total_steps: int = DEFAULT_MAX_TOTAL_STEPS, spin: Any = None):
         key = _setup_key(target, speed, body, environment, gravity, height, azimuth, tolerance,
                          method, rtol, atol, max_steps, max_evaluations, max_total_steps, spin)
-        setup = None if key is None else _SETUPS.get(key)
+        setup = None
+        if key is not None:
+            try:
+                setup = _SETUPS.get(key)
+            except TypeError:  # an unhashable body or environment: validated every time
+                key = None
         if setup is None:
             setup = _aim_setup(target, speed, body, environment, gravity, height, azimuth,
                                tolerance, method, rtol, atol, max_steps, max_evaluations,
