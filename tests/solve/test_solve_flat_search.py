@@ -223,3 +223,20 @@ def test_equal_arguments_share_one_validated_setup_and_bad_ones_are_refused_ever
     # a number's type is part of the key: rtol=1 (int) and rtol=1.0 both validate
     one = solve.AimProblem(("20 m", "1 m"), "30 m/s", BALL, AIR, rtol=1, atol=1)
     assert (one._rtol, one._atol) == (1.0, 1.0) and type(one._rtol) is float
+
+
+def test_batched_flat_angles_take_the_single_solves_flights_and_bits():
+    """``solve.flat_angles`` runs the same compiled flat answer per target: the same
+    angle to the bit and the same number of flights as ``AimProblem.angles``."""
+    x = np.array([12.0, 20.0, 28.0, 35.0])
+    y = np.array([1.0, 1.0, 0.5, 2.0])
+    got = solve.flat_angles(target=(bl.Q_(x, "m"), bl.Q_(y, "m")), speed="30 m/s", body=BALL,
+                            environment=AIR, height="2.5 m", threads=1)
+    assert got["batched"].all()
+    for i in range(x.size):
+        problem = solve.AimProblem((bl.Q_(x[i], "m"), bl.Q_(y[i], "m")), "30 m/s", BALL, AIR,
+                                   height="2.5 m")
+        (flat,) = problem.angles(branch="flat")
+        assert got["angle_rad"][i] == flat.as_si_dict()["angle_rad"]
+        assert got["miss_error_m"][i] == flat.as_si_dict()["miss_error_m"]
+        assert got["flights"][i] == problem.flights
