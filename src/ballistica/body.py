@@ -17,6 +17,7 @@ from . import drag as drag_models
 from . import spin as spin_models
 from .errors import InputError
 from .units import Q_, QuantityLike, to_si
+from .values import draft_of, set_class
 
 __all__ = ["Body", "BodySI"]
 
@@ -68,24 +69,32 @@ class Body:
                  ballistic_coefficient: Any = None, form_factor: float | None = None,
                  lift: Any = None, spin_drag: "spin_models.SpinDrag | None" = None,
                  spin_decay: "spin_models.SpinDecay | None" = None):
-        m = _positive(mass, "mass", "body.mass")
-        d = _positive(diameter, "length", "body.diameter")
+        m = to_si(mass, "mass", "body.mass")
+        if not m > 0.0:
+            _positive(mass, "mass", "body.mass")  # raises, naming the field
+        d = to_si(diameter, "length", "body.diameter")
+        if not d > 0.0:
+            _positive(diameter, "length", "body.diameter")
         a = math.pi * d * d / 4.0 if area is None else _positive(area, "area", "body.area")
         model, bc = _drag_model(drag, ballistic_coefficient, form_factor, m, d, a)
-        object.__setattr__(self, "_si", tuple.__new__(BodySI, (m, d, a)))  # (fast NamedTuple)
-        object.__setattr__(self, "_drag", model)
-        object.__setattr__(self, "_bc", bc)
-        object.__setattr__(self, "_lift", spin_models.lift_from_spec(lift, "body.lift"))
+        lift_model = _NO_LIFT if lift is None else spin_models.lift_from_spec(lift, "body.lift")
         if spin_drag is not None and not isinstance(spin_drag, spin_models.SpinDrag):
             raise InputError("body.spin_drag", spin_drag, "a SpinDrag")
         if spin_decay is not None and not isinstance(spin_decay, spin_models.SpinDecay):
             raise InputError("body.spin_decay", spin_decay, "a SpinDecay")
-        object.__setattr__(self, "_spin_drag", spin_drag or spin_models.NO_SPIN_DRAG)
-        object.__setattr__(self, "_spin_decay", spin_decay or spin_models.NO_SPIN_DECAY)
-        object.__setattr__(self, "_name", name)
-        object.__setattr__(self, "_source", source)
-        object.__setattr__(self, "_hash", hash((self._si, self._drag, self._lift, self._spin_drag,
-                                                self._spin_decay)))  # immutable: once
+        set_class(self, _BodyDraft)  # filled by plain assignments, then frozen (values.py)
+        self._si = si = tuple.__new__(BodySI, (m, d, a))  # (fast NamedTuple)
+        self._drag = model
+        self._bc = bc
+        self._lift = lift_model
+        self._spin_drag = spin_drag = spin_drag or spin_models.NO_SPIN_DRAG
+        self._spin_decay = spin_decay = spin_decay or spin_models.NO_SPIN_DECAY
+        self._name = name
+        self._source = source
+        # equal bodies have equal SI values and drag models (__eq__): those two make the
+        # hash (the spin models' hashes are Python calls; immutable: hashed once)
+        self._hash = hash((si, model))
+        self.__class__ = Body
 
     @classmethod
     def from_ballistic_coefficient(cls, ballistic_coefficient: QuantityLike, mass: QuantityLike,
@@ -191,6 +200,9 @@ class Body:
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("Body is immutable; use .replace(...)")
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        raise TypeError("Body is a final value object; it cannot be subclassed")
+
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Body) and (
             (other._si, other._drag, other._lift, other._spin_drag, other._spin_decay)
@@ -203,9 +215,16 @@ class Body:
         return f"Body<{self.describe()}>"
 
 
+_BodyDraft = draft_of(Body)
+_NO_LIFT = spin_models.lift_from_spec(None)
+
+
 def _drag_model(drag: Any, bc: Any, form_factor: Any, mass: float, diameter: float,
                 area: float) -> tuple[drag_models.DragModel, Any]:
     """The body's drag model and its BC in SI (or None), refusing a bare standard function."""
+    if bc is None and form_factor is None and isinstance(drag, drag_models.DragModel) and not (
+            isinstance(drag, drag_models.CdTable) and drag.is_standard and not drag.scale_given):
+        return drag, None  # a model as it is (what the general path below returns for it)
     if bc is not None and form_factor is not None:
         raise InputError("body.form_factor", form_factor,
                          "either ballistic_coefficient or form_factor, not both")

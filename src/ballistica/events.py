@@ -7,12 +7,18 @@ function crosses zero in its direction, is located on the dense output to about
 1e-13 s, and is reported in ``Trajectory.events`` under its ``name``.
 ``terminal=True`` stops the flight there; ``terminal=False`` only records it.
 
+Each spec is a frozen value object: its fields keep the values as given, and two specs
+are equal (and hash alike) when their kind, name, terminal flag and SI values are, as
+launches are: ``CrossesPlane(x="12.25 m") == CrossesPlane(x="1225 cm")``.  (Hashing the
+SI floats, not the quantities as given, keeps ``fly``'s setup cache cheap: a pint
+quantity hashes in about 13 us.)
+
 >>> until = [CrossesPlane(x="12.25 m"), Ground()]      # the net, then the court
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import numpy as np
@@ -20,6 +26,7 @@ import numpy as np
 from . import limits
 from .errors import InputError
 from .units import QuantityLike, to_si, to_si_vector
+from .values import frozen_value
 
 __all__ = ["Event", "Ground", "CrossesPlane", "Apex", "HitsSphere", "Threshold", "AtTime",
            "Direction"]
@@ -64,17 +71,17 @@ class Event:
         raise NotImplementedError
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Ground(Event):
     """The projectile comes down to ``height`` (default 0 m): y falls through h."""
 
-    height: QuantityLike = "0 m"
+    height: QuantityLike = field(default="0 m", compare=False)
     terminal: bool = True
     name: str = "ground"
-    _h: float = field(init=False, repr=False, compare=False)
+    _h: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_h", to_si(self.height, "length", f"{self.name}.height"))
+        self._h = to_si(self.height, "length", f"{self.name}.height")
 
     @property
     def height_m(self) -> float:
@@ -85,23 +92,24 @@ class Ground(Event):
         return f"comes down to y = {self._h:g} m"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class CrossesPlane(Event):
     """The projectile crosses a plane: give one of ``x=``, ``y=``, ``z=`` for the planes
     x = d (the seed's net: x >= d), y = h or z = c; or ``normal`` and ``point`` for
     any plane n . (r - p) = 0.  ``direction`` 'rising' means along the normal."""
 
-    x: QuantityLike | None = None
-    y: QuantityLike | None = None
-    z: QuantityLike | None = None
-    normal: tuple[float, float, float] | None = None
-    point: tuple[QuantityLike, QuantityLike, QuantityLike] | None = None
-    direction: Direction = "rising"
+    x: QuantityLike | None = field(default=None, compare=False)
+    y: QuantityLike | None = field(default=None, compare=False)
+    z: QuantityLike | None = field(default=None, compare=False)
+    normal: tuple[float, float, float] | None = field(default=None, compare=False)
+    point: tuple[QuantityLike, QuantityLike, QuantityLike] | None = field(default=None,
+                                                                          compare=False)
+    direction: Direction = field(default="rising", compare=False)
     terminal: bool = True
     name: str = "crosses_plane"
-    _n: tuple = field(init=False, repr=False, compare=False)
-    _c: float = field(init=False, repr=False, compare=False)
-    _dir: float = field(init=False, repr=False, compare=False)
+    _n: tuple = field(init=False, repr=False)
+    _c: float = field(init=False, repr=False)
+    _dir: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         given = []
@@ -116,8 +124,8 @@ class CrossesPlane(Event):
                 raise InputError(f"{self.name}.normal", self.normal,
                                  "either one of x=, y=, z= or both normal= and point=")
             normal, n = limits.unit_normal(self.normal, f"{self.name}.normal")
-            object.__setattr__(self, "normal", normal)  # hashable (fly caches)
-            object.__setattr__(self, "point", limits.components(self.point, f"{self.name}.point"))
+            self.normal = normal  # hashable (fly caches)
+            self.point = limits.components(self.point, f"{self.name}.point")
             p = to_si_vector(self.point, "length", f"{self.name}.point")
             c = float(n @ p)
         elif len(given) == 1:
@@ -127,9 +135,9 @@ class CrossesPlane(Event):
         else:
             raise InputError(self.name, [a for a, _ in given] or None,
                              "exactly one of x=, y=, z= (or normal= with point=)")
-        object.__setattr__(self, "_n", n if isinstance(n, tuple) else tuple(float(v) for v in n))
-        object.__setattr__(self, "_c", c)
-        object.__setattr__(self, "_dir", _direction(self.direction, self.name))
+        self._n = n if isinstance(n, tuple) else tuple(float(v) for v in n)
+        self._c = c
+        self._dir = _direction(self.direction, self.name)
 
     @property
     def unit_normal(self) -> tuple[float, float, float]:
@@ -153,7 +161,7 @@ class CrossesPlane(Event):
         return f"crosses the plane n.r = {self._c:g} m, n = {n}"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Apex(Event):
     """The highest point: v_y falls through 0 (recorded, not terminal, by default)."""
 
@@ -164,28 +172,29 @@ class Apex(Event):
         return "apex (v_y = 0)"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class HitsSphere(Event):
     """The projectile's centre enters a sphere (the seed's apple): |r - c| falls
     through the radius.  Add the projectile's own radius to ``radius`` to detect
     contact instead of centre entry."""
 
-    center: tuple[QuantityLike, QuantityLike, QuantityLike] = ("0 m", "0 m", "0 m")
-    radius: QuantityLike = "0.04 m"
+    center: tuple[QuantityLike, QuantityLike, QuantityLike] = field(
+        default=("0 m", "0 m", "0 m"), compare=False)
+    radius: QuantityLike = field(default="0.04 m", compare=False)
     terminal: bool = True
     name: str = "hits_sphere"
-    _c: tuple = field(init=False, repr=False, compare=False)
-    _r: float = field(init=False, repr=False, compare=False)
+    _c: tuple = field(init=False, repr=False)
+    _r: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         c = to_si_vector(self.center, "length", f"{self.name}.center")
         if isinstance(self.center, list):
-            object.__setattr__(self, "center", tuple(self.center))  # hashable (fly caches)
+            self.center = tuple(self.center)  # hashable (fly caches)
         r = to_si(self.radius, "length", f"{self.name}.radius")
         if r <= 0.0:
             raise InputError(f"{self.name}.radius", self.radius, "a radius > 0 m")
-        object.__setattr__(self, "_c", tuple(float(v) for v in c))
-        object.__setattr__(self, "_r", r)
+        self._c = tuple(float(v) for v in c)
+        self._r = r
 
     @property
     def center_m(self) -> tuple[float, float, float]:
@@ -199,7 +208,7 @@ class HitsSphere(Event):
         return f"enters the sphere of radius {self._r:g} m at {self._c} m"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class Threshold(Event):
     """A state variable passes a value: the seed's Greater Equal Threshold block.
 
@@ -209,21 +218,20 @@ class Threshold(Event):
     """
 
     variable: str = "x"
-    value: QuantityLike = "0 m"
-    direction: Direction = "rising"
+    value: QuantityLike = field(default="0 m", compare=False)
+    direction: Direction = field(default="rising", compare=False)
     terminal: bool = True
     name: str = ""
-    _v: float = field(init=False, repr=False, compare=False)
-    _dir: float = field(init=False, repr=False, compare=False)
+    _v: float = field(init=False, repr=False)
+    _dir: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.variable not in _UNIT_OF:
             raise InputError("threshold.variable", self.variable, "one of " + ", ".join(_UNIT_OF))
         if not self.name:
-            object.__setattr__(self, "name", f"threshold_{self.variable}")
-        object.__setattr__(self, "_v", to_si(self.value, _UNIT_OF[self.variable],
-                                             f"{self.name}.value"))
-        object.__setattr__(self, "_dir", _direction(self.direction, self.name))
+            self.name = f"threshold_{self.variable}"
+        self._v = to_si(self.value, _UNIT_OF[self.variable], f"{self.name}.value")
+        self._dir = _direction(self.direction, self.name)
 
     @property
     def value_si(self) -> float:
@@ -240,17 +248,17 @@ class Threshold(Event):
         return f"{self.variable} {arrow} {self._v:g}"
 
 
-@dataclass(frozen=True, slots=True)
+@frozen_value
 class AtTime(Event):
     """Stop (or record) at time ``t`` after launch."""
 
-    t: QuantityLike = "1 s"
+    t: QuantityLike = field(default="1 s", compare=False)
     terminal: bool = True
     name: str = "time"
-    _t: float = field(init=False, repr=False, compare=False)
+    _t: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_t", to_si(self.t, "time", f"{self.name}.t"))
+        self._t = to_si(self.t, "time", f"{self.name}.t")
 
     @property
     def t_s(self) -> float:

@@ -24,7 +24,11 @@ Rules the loop keeps (the contract tests check):
    are kept, and out_h[0] is the first accepted step: no buffer can fill up.
 6. with an adaptive method, no accepted step passes a knot of a drag or lift table
    inside it (:mod:`.knots`): a step predicted to reach one is aimed at it, and a step
-   that passes one anyway is taken again, shorter, to end on it.
+   that passes one anyway is taken again, shorter, to end on it;
+7. no sample holds a subnormal component: after an accepted step such components
+   (below 2.2e-308 in size, a velocity drag has decayed away) are set to zero and the
+   derivative there is evaluated again (:func:`flush_subnormal`; subnormal arithmetic
+   is ~10x slower, ``tests/flight/test_flight_subnormal.py``).
 
 :func:`run` is the plain-Python entry that allocates buffers and unpacks results.
 """
@@ -69,6 +73,26 @@ def _all_finite(a):
         if not math.isfinite(a[k]):
             return False
     return True
+
+
+_SMALLEST_NORMAL = 2.2250738585072014e-308
+
+
+@kernel
+def flush_subnormal(a):
+    """Set the subnormal components of ``a`` (0 < |a_k| < 2.2e-308) to zero; return
+    whether there were any.  A velocity that drag has decayed below 1e-308 m/s is
+    zero for every purpose, but arithmetic on subnormal numbers takes the processor's
+    slow path (about 10x per step measured: a ball falling at its terminal speed for
+    1e5 s, its horizontal velocity stuck at 1e-321 m/s by the method's stability
+    function near 1, took 9-17 us a step instead of 1 us)."""
+    flushed = False
+    for k in range(a.shape[0]):
+        v = a[k]
+        if v != 0.0 and abs(v) < _SMALLEST_NORMAL:
+            a[k] = 0.0
+            flushed = True
+    return flushed
 
 
 @kernel
@@ -193,6 +217,11 @@ def integrate_views(prob, method, controls, output, work):
         landing_knot = NO_KNOT
         h_after_landing = 0.0
         on_knot = on_knot_tolerance(rtol)
+        # the tables' argument rates at the current start (from the last aim) and the
+        # last accepted step's start, for the aim's curvature (core.knots.aim)
+        rate_drag = math.nan
+        rate_lift = math.nan
+        history = (0.0, math.nan, math.nan, math.nan, math.nan)
         while True:
             if attempts >= max_steps:
                 status = st.MAX_STEPS
@@ -211,8 +240,9 @@ def integrate_views(prob, method, controls, output, work):
             aimed = False
             if check_knots and not landing:
                 # aim the step at the next knot it is predicted to reach (core.knots.aim)
-                tau, spent = aim(prob, y, K[0], (arg_drag, arg_lift), (skip_drag, skip_lift),
-                                 h_try, on_knot, ytmp, ftmp, tmp)
+                tau, spent, rate_drag, rate_lift = aim(
+                    prob, y, K[0], (arg_drag, arg_lift), (skip_drag, skip_lift), history,
+                    h_try, on_knot, work)
                 nfev += spent
                 if tau < h_try:
                     h_after_landing = h_try  # the width the controller asked for
@@ -268,10 +298,16 @@ def integrate_views(prob, method, controls, output, work):
                 landed = landing or aimed
                 skip_drag = landing_knot if landing and landing_which == T_DRAG else NO_KNOT
                 skip_lift = landing_knot if landing and landing_which == T_LIFT else NO_KNOT
+                history = (h_try, arg_drag, rate_drag, arg_lift, rate_lift)
                 arg_drag = new_drag
                 arg_lift = new_lift
                 landing = False
             accepted += 1
+            if flush_subnormal(y_new):
+                # the derivative at the end follows the flushed state (and the next
+                # step's first stage is f(y_new), as a replay from the sample computes it)
+                step_flags |= rhs(t + h_try, y_new, prob, K[n_stages])
+                nfev += 1
             # events inside this step, in time order; the dense output is built only
             # for a step that may hold a firing (or when the caller keeps it)
             t_end = t_max if lands_on_t_max else t + h_try
@@ -387,6 +423,8 @@ def dense_pieces_views(prob, method, t, y, h):
     for i in range(n_steps):
         rhs(t[i], y[i], prob, K[0])
         rk_step(t[i], y[i], h[i], method, K, prob, y_new, ytmp)
+        if flush_subnormal(y_new):  # as integrate_views does after accepting the step
+            rhs(t[i] + h[i], y_new, prob, K[method.n_stages])
         if method.n_total > method.n_stages + 1:
             rk_dense_stages(t[i], y[i], h[i], method, K, prob, ytmp)
         dense_coefficients(h[i], K, method.P, method.n_total, method.degree, q[i])
