@@ -3,12 +3,13 @@
 The core gives one compiled miss function (:func:`ballistica.core.inverse.miss_at`:
 fly one trial launch, report how far above or below the target it passes) and a
 compiled scan of it; everything that decides *which* trial to fly next lives here:
-the Newton/secant start of the flat branch from the vacuum angle, Brent's bracketed
-root, Brent's minimiser for the best reach, the global scan, the refinement of a
-maximum, and the speed searches.  The loops that fly many trials in a row are
-compiled (``_flat_root``, ``_bracketed_root``, ``_best_reach`` below, each one
-crossing from Python into compiled code per call); the decisions between them stay in
-Python (:class:`AimProblem`).
+the flat branch's drop-model steps from a flat-fire start, Brent's bracketed root,
+Brent's minimiser for the best reach, the global scan, the refinement of a maximum,
+and the speed searches.  The loops that fly many trials in a row are compiled
+(``_flat_root``, ``_bracketed_root``, ``_best_reach`` below); a flat answer, its
+search, its checks and its verification are one compiled call
+(``_reset_flat_solution``); the decisions between searches stay in Python
+(:class:`AimProblem`).
 
 A :class:`Workspace` owns the buffers of one geometry's searches (packed by
 :func:`ballistica.lowering.aim_problem`): the problem arrays, the scratch that every
@@ -23,7 +24,7 @@ from __future__ import annotations
 import math
 import threading
 import warnings
-from typing import Any, Sequence
+from typing import Any, NamedTuple, Sequence
 
 import numba
 import numpy as np
@@ -34,6 +35,7 @@ from .body import Body
 from .core import inverse as inv
 from .core import kinematics as kin
 from .core import layout as lay
+from .core import rhs
 from .core import roots
 from .core import status as cs
 from .core._jit import jit
@@ -225,51 +227,237 @@ def _verify(x, vary, fixed, static, index, scratch, iout):
     return err, flown
 
 
+# --- the flat branch: drop-model steps from a drag-corrected start -----------------------------
+FINE_FRACTION = 1e-4  #: the flat search aims at a miss this fraction of ftol ...
+NOISE_FRACTION = 0.01  #: ... or this fraction of rtol times the distance (the flights' noise)
+STALL = 0.1  #: a model step that leaves more than this of the miss has met the flights' noise
+
+
+@jit
+def _drag_rate(theta, speed, static, index, scratch):
+    """k [1/m]: the air's deceleration along the velocity of the launch at ``theta``
+    divided by the speed squared (rho C_D A / (2 m) in still air; the wind, spin drag
+    and a table's C_D at the launch as the right-hand side has them).  Lift and the
+    rotating frame's terms are perpendicular to the velocity (or negligible) and drop
+    out of the projection.  Uses the scratch's start row (every flight rewrites it)."""
+    cap, cap_ev = index[lay.I_CAPACITY], index[lay.I_EVENT_CAPACITY]
+    start, _, _ = lay.scratch_parts(scratch, cap, cap_ev)
+    inv.launch_state(theta, inv.VARY_ANGLE, speed, lay.aim_view(scratch).launch, start)
+    rate = np.empty(lay.N_STATE)
+    rhs.rhs(0.0, start[1:], lay.problem_view(static, index, start), rate)
+    vx = start[1 + lay.S_VELOCITY]
+    vy = start[2 + lay.S_VELOCITY]
+    vz = start[3 + lay.S_VELOCITY]
+    along = (rate[lay.S_VELOCITY] * vx + (rate[lay.S_VELOCITY + 1] + static[lay.P_GRAVITY]) * vy
+             + rate[lay.S_VELOCITY + 2] * vz)
+    return -along / (speed * speed * speed)
+
+
+# The drop model of the flat search.  With t = tan(theta), X the target's distance and
+# lift = launch height - target height, the miss is m = lift + X t - G (1 + t^2), where
+# G (1 + t^2) is how far the path has fallen below the launch line at X.  In a vacuum
+# G = g X^2 / (2 v^2) for every angle (seed Eq. 17); with drag G is larger and varies
+# slowly with the angle, so the model's root with G fitted to the flights is a much
+# better next angle than a secant step.
+
+@jit
+def _drop_of(lift, distance, theta, miss):
+    """(t, G): the drop model fitted to one flight at ``theta`` that missed by ``miss``."""
+    t = math.tan(theta)
+    return t, (lift + distance * t - miss) / (1.0 + t * t)
+
+
+@jit
+def _drop_root(lift, distance, g):
+    """The flat root t of the drop model with G = ``g`` constant: the smaller root of
+    G t^2 - X t + (G - lift) = 0, t = 2 (G - lift) / (X + sqrt(X^2 - 4 G (G - lift)))
+    (also for G <= 0); NaN when there is none (out of the model's reach)."""
+    disc = distance * distance - 4.0 * g * (g - lift)
+    if not disc >= 0.0:
+        return math.nan
+    return 2.0 * (g - lift) / (distance + math.sqrt(disc))
+
+
+@jit
+def _drop_root2(lift, distance, ta, ga, tb, gb):
+    """The root near ``tb`` of the drop model with G linear in t through (ta, ga) and
+    (tb, gb), by Newton's method on the cubic from tb; NaN where the model does not
+    rise (the caller then takes a secant step)."""
+    if ta == tb:
+        return math.nan
+    gamma = (gb - ga) / (tb - ta)
+    x = tb
+    for _ in range(8):
+        gx = gb + gamma * (x - tb)
+        rate = distance - gamma * (1.0 + x * x) - 2.0 * x * gx
+        if not rate > 0.0:
+            return math.nan
+        step = (lift + distance * x - gx * (1.0 + x * x)) / rate
+        x -= step
+        if abs(step) <= 4.0 * 2.220446049250313e-16 * abs(x):
+            break
+    return x
+
+
+@jit
+def _angle_at(theta, t, t_next):
+    """The angle of tangent ``t_next`` as theta + atan((t_next - t) / (1 + t t_next))
+    (t = tan(theta)): a small step keeps the bits of theta."""
+    return theta + math.atan((t_next - t) / (1.0 + t * t_next))
+
+
+@jit
+def _flat_start(guess, speed, static, index, scratch):
+    """The first angle of the flat search: the vacuum flat angle ``guess`` where no drag
+    acts; with drag, the flat-fire angle: the drop model's root with
+    G = g X^2 / (2 v^2) F(2 k X), F(z) = 2 (e^z - 1 - z) / z^2, the drop of a flat path
+    whose horizontal speed decays as v cos(theta) e^(-k x) (k from :func:`_drag_rate` at
+    the guess).  The vacuum angle where that has no root."""
+    if static[lay.P_DRAG_KIND] == 0.0:
+        return guess
+    k = _drag_rate(guess, speed, static, index, scratch)
+    if not (k > 0.0 and math.isfinite(k)):
+        return guess
+    aim = lay.aim_view(scratch)
+    distance = aim.target[lay.T_DISTANCE]
+    z = 2.0 * k * distance
+    f = 2.0 * (math.expm1(z) - z) / (z * z) if z > 1e-3 else 1.0 + z / 3.0 + z * z / 12.0
+    g = static[lay.P_GRAVITY] * distance * distance / (2.0 * speed * speed) * f
+    t = _drop_root(aim.launch[lay.L_Y0] - aim.target[lay.T_HEIGHT], distance, g)
+    return math.atan(t) if math.isfinite(t) else guess
+
+
 @jit
 def _flat_root(guess, slope, speed, static, index, scratch, iout):
-    """The root on the rising branch of m, searched from ``guess`` (e.g. the vacuum
-    angle) with ``slope`` an estimate of dm/dtheta > 0 there.
+    """The root on the rising branch of m, searched from ``guess`` (the vacuum flat
+    angle) with ``slope`` the vacuum dm/dtheta there (> 0).
 
-    A Newton step with that slope, then secant steps.  The branch is proven either by
-    a bracket with the negative miss below and the positive above (then Brent's method
-    finishes), or, when the secant steps converge without crossing, by a positive
-    secant slope over the last two angles no more than SECANT_PROOF apart (so it
-    measures dm/dtheta at the root).  As soon as m stops rising along the way the
-    search gives up (INV_NO_BRACKET) and the caller falls back to a global scan: it
-    never returns a root of the other branch.
+    The first flight is at :func:`_flat_start` (the flat-fire angle with drag, the
+    vacuum angle without); each next angle is the root of the drop model fitted to
+    the latest flight (:func:`_drop_root`), then to the latest two
+    (:func:`_drop_root2`), or a secant step where the model has no root.  The branch is
+    proven either by a bracket with the negative miss below and the positive above, or
+    by a positive secant slope over the last two angles no more than SECANT_PROOF apart
+    (so it measures dm/dtheta at the root); a model step out of the bracket hands over
+    to Brent's method.  As soon as m stops rising along the way the search gives up
+    (INV_NO_BRACKET) and the caller falls back to a global scan: it never returns a
+    root of the other branch.
+
+    It returns a proven angle with |m| <= ftol that is as good as the flights tell:
+    |m| <= max(FINE_FRACTION ftol, NOISE_FRACTION rtol X), or the last step left more
+    than STALL of the miss (it met the flights' noise); else it takes one more step,
+    at most, and returns that flight if it stays within ftol at the same root.  (The
+    start alone is kept when it hits within ftol and is the vacuum angle, or within that
+    fine miss.)  The step that gets inside ftol usually overshoots it by orders of
+    magnitude, so the finer miss costs no flight more than stopping at ftol would.
     """
     ftol, max_evals = scratch[_FTOL], scratch[_MAX_EVALS]
+    aim = lay.aim_view(scratch)
+    distance = aim.target[lay.T_DISTANCE]
+    lift = aim.launch[lay.L_Y0] - aim.target[lay.T_HEIGHT]
+    fine = max(FINE_FRACTION * ftol,
+               NOISE_FRACTION * lay.controls_view(static, index).ctl[lay.C_RTOL] * distance)
     limit = inv.ANGLE_LIMIT
-    a = min(max(guess, -limit), limit)
+    a = min(max(_flat_start(guess, speed, static, index, scratch), -limit), limit)
     code = inv.miss_at(a, inv.VARY_ANGLE, speed, static, index, scratch, iout)
     if code != cs.EVENT:
         return inv.INV_FLIGHT_FAILED, a
     fa = scratch[_MISS]
-    if abs(fa) <= ftol:  # the guess (the vacuum flat angle) already hits: drag is negligible
+    if abs(fa) <= ftol and (a == guess or abs(fa) <= fine):
         return inv.INV_OK, a
-    b = a - fa / slope
+    ta, ga = _drop_of(lift, distance, a, fa)
+    t_next = _drop_root(lift, distance, ga)
+    b = _angle_at(a, ta, t_next) if math.isfinite(t_next) else a - fa / slope
+    bracket = False
+    lo, flo, hi, fhi = a, fa, a, fa
+    refining = False  # a is a proven answer within ftol; b is one step for a finer miss
     for _ in range(40):
         b = min(max(b, -limit), limit)
         if b == a or scratch[_EVALS] >= max_evals:
-            return inv.INV_NO_BRACKET, a
+            return (inv.INV_OK if refining else inv.INV_NO_BRACKET), a
         code = inv.miss_at(b, inv.VARY_ANGLE, speed, static, index, scratch, iout)
         if code != cs.EVENT:
             return inv.INV_FLIGHT_FAILED, b
         fb = scratch[_MISS]
-        if (fa < 0.0) != (fb < 0.0) or fb == 0.0:
+        if refining:
+            if abs(fb) <= ftol and abs(b - a) <= SECANT_PROOF:
+                # at a's proven root; in the flights' noise b is as good (and no sign of a
+                # secant this short tells anything there)
+                return inv.INV_OK, b
+            refining = False  # the step went astray: search on
+        if bracket:  # b lies inside the bracket: it replaces the end of its sign
+            if fb < 0.0:
+                lo, flo = b, fb
+            else:
+                hi, fhi = b, fb
+        elif (fa < 0.0) != (fb < 0.0) or fb == 0.0:
             lo, flo, hi, fhi = (a, fa, b, fb) if a < b else (b, fb, a, fa)
             if not (flo <= 0.0 <= fhi):  # a falling crossing: the other branch
                 return inv.INV_NO_BRACKET, b
-            return _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
-                                   scratch, iout)
+            bracket = True
         secant = (fb - fa) / (b - a)
         if not secant > 0.0:  # m does not rise here: not (or no longer) the flat branch
             return inv.INV_NO_BRACKET, b
-        if abs(fb) <= ftol and abs(b - a) <= SECANT_PROOF:
-            return inv.INV_OK, b
-        a, fa = b, fb
-        b = b - fb / secant
+        if abs(fb) <= ftol and (bracket or abs(b - a) <= SECANT_PROOF):
+            if abs(fb) <= fine or abs(fb) > STALL * abs(fa):
+                return inv.INV_OK, b
+            refining = True  # one more step, at most
+        tb, gb = _drop_of(lift, distance, b, fb)
+        t_next = _drop_root2(lift, distance, ta, ga, tb, gb)
+        nxt = _angle_at(b, tb, t_next) if math.isfinite(t_next) else b - fb / secant
+        if bracket and not lo < nxt < hi:
+            if refining:
+                return inv.INV_OK, b
+            return _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
+                                   scratch, iout)
+        a, fa, ta, ga = b, fb, tb, gb
+        b = nxt
     return inv.INV_NO_BRACKET, b
+
+
+@jit
+def _vacuum_start(distance, rise, speed, g, tolerance):
+    """(guess, slope, xtol) of the flat search to a target ``distance`` away and ``rise``
+    above the launch point: the vacuum flat angle (seed Eq. 17), dm/dtheta of the vacuum
+    miss there, X / cos^2(theta) (1 - g X tan(theta) / v^2), and the angle tolerance
+    that keeps the miss well inside ``tolerance``.  NaNs where there is no start: out
+    of the vacuum's reach, or near its edge (slope <= 0.05 X), where the global scan
+    does better."""
+    flat = kin.flat_angle_through(distance, rise, speed, g)
+    if not math.isfinite(flat):
+        return math.nan, math.nan, math.nan
+    slope = distance / math.cos(flat) ** 2 * (
+        1.0 - g * distance * math.tan(flat) / (speed * speed))
+    if slope <= 0.05 * distance:
+        return math.nan, math.nan, math.nan
+    return flat, slope, max(0.01 * tolerance / max(abs(slope), distance), _XTOL_FLOOR)
+
+
+_NO_START = -1  #: _flat_solution: no start from the vacuum angle (the caller scans)
+
+
+@jit
+def _flat_solution(speed, tolerance, static, index, scratch, iout):
+    """The flat answer in one compiled call: the start (:func:`_vacuum_start`), the search
+    (:func:`_flat_root`), the check that it closed on a root and not on a jump of the
+    miss (as ``AimProblem._closed_on_a_jump``) and the answer's verification
+    (:func:`_verify`).  Returns (status, angle, error estimate of the miss): status
+    INV_OK (the result slots hold the verification's flight), _NO_START or
+    INV_NO_BRACKET (the caller scans all angles instead), or the search's failure."""
+    aim = lay.aim_view(scratch)
+    distance = aim.target[lay.T_DISTANCE]
+    guess, slope, xtol = _vacuum_start(distance, aim.target[lay.T_HEIGHT] - aim.launch[lay.L_Y0],
+                                       speed, static[lay.P_GRAVITY], tolerance)
+    if math.isnan(guess):
+        return _NO_START, math.nan, math.nan
+    scratch[_XTOL] = xtol
+    code, angle = _flat_root(guess, slope, speed, static, index, scratch, iout)
+    if code != inv.INV_OK:
+        return code, angle, math.nan
+    if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
+        return inv.INV_NO_BRACKET, angle, math.nan
+    return inv.INV_OK, angle, _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch,
+                                      iout)[0]
 
 
 @jit
@@ -337,10 +525,30 @@ def _lofted_root(flat, speed, vac1, vac2, root_xtol, static, index, scratch, iou
 
 
 # --- the workspace ---------------------------------------------------------------------------
+@jit
+def _reset(ftol, max_evaluations, max_total_steps, static, index, scratch, iout):
+    """:meth:`Workspace.reset` (compiled: five numpy item writes from Python cost more)."""
+    for k in range(lay.N_COUNTERS):
+        scratch[lay.A_COUNTERS + k] = 0.0
+    lay.controls_view(static, index).ctl[lay.C_FIRST_STEP] = 0.0
+    scratch[_FTOL] = ftol
+    scratch[_MAX_EVALS] = max_evaluations
+    scratch[_MAX_TOTAL_STEPS] = max_total_steps
+
+
+@jit
+def _reset_flat_solution(ftol, max_evaluations, max_total_steps, speed, tolerance, static,
+                         index, scratch, iout):
+    """:func:`_reset` then :func:`_flat_solution`: a flat solve's one compiled call."""
+    _reset(ftol, max_evaluations, max_total_steps, static, index, scratch, iout)
+    return _flat_solution(speed, tolerance, static, index, scratch, iout)
+
+
 class Workspace:
     """The buffers of one geometry's searches and named views of them."""
 
-    __slots__ = ("arrays", "result", "counters", "settings", "_ctl", "_out_t", "crossings")
+    __slots__ = ("arrays", "result", "counters", "settings", "_ctl", "_out_t", "crossings",
+                 "budget")
 
     def __init__(self, arrays: lowering.AimArrays):
         self.arrays = tuple(arrays)  # (static, index, scratch, iout): what every call takes
@@ -352,16 +560,14 @@ class Workspace:
                                        int(index[lay.I_EVENT_CAPACITY]))
         self._out_t = lay._output_view(out, arrays.iout, int(index[lay.I_CAPACITY]),
                                        int(index[lay.I_EVENT_CAPACITY]), False).t
-        self.crossings = 0
+        self.crossings = 0  #: calls into compiled code (a work measure for tests)
+        self.budget = (0.0, 0.0, 0.0)  #: (ftol, flights, steps) of the search begun last
 
-    def reset(self, ftol: float, max_evaluations: int, max_total_steps: float) -> None:
+    def reset(self, ftol: float, max_evaluations: float, max_total_steps: float) -> None:
         """Start a new search: ``max_evaluations`` flights and ``max_total_steps``
         attempted steps (what the solve has left), the first step estimated afresh."""
-        self.counters[:] = 0.0
-        self._ctl[lay.C_FIRST_STEP] = 0.0
-        self.settings[lay.X_FTOL] = ftol
-        self.settings[lay.X_MAX_EVALS] = max_evaluations
-        self.settings[lay.X_MAX_TOTAL_STEPS] = max_total_steps
+        self.crossings += 1
+        _reset(float(ftol), float(max_evaluations), float(max_total_steps), *self.arrays)
 
     @property
     def steps(self) -> int:
@@ -391,11 +597,11 @@ class Workspace:
         self.crossings += 1
         return _bracketed_root(a, fa, b, fb, vary, fixed, *self.arrays)
 
-    def flat_root(self, guess: float, slope: float, speed: float,
-                  xtol: float) -> tuple[int, float]:
-        self.settings[lay.X_XTOL] = xtol
+    def flat_solution(self, speed: float, tolerance: float) -> tuple[int, float, float]:
+        """Reset (to ``budget``) and :func:`_flat_solution` in one compiled call:
+        (status, angle, error estimate of the miss)."""
         self.crossings += 1
-        return _flat_root(guess, slope, speed, *self.arrays)
+        return _reset_flat_solution(*self.budget, speed, tolerance, *self.arrays)
 
     def best_reach(self, lo: float, hi: float, vary: int, fixed: float,
                    xtol: float) -> tuple[int, float, float]:
@@ -440,6 +646,85 @@ def _length(value: QuantityLike, field: str) -> float:
     return to_si(value, "length", field)
 
 
+class _AimSetup(NamedTuple):
+    """An AimProblem's arguments validated and lowered to SI (immutable: shared by the
+    problems built from equal arguments)."""
+
+    x: float
+    y: float
+    height: float
+    speed: float | None
+    tolerance: float
+    azimuth: float
+    spin: Spin | None
+    spin_vector: np.ndarray | None  #: read-only
+    force: lowering.ForceModel
+    rtol: float
+    atol: float
+    kernel_key: tuple  #: what its workspaces are built from (see AimProblem._kernel)
+    floor: float       #: m, the floor of its miss flights
+
+
+def _aim_setup(target: Any, speed: Any, body: Any, environment: Any, gravity: Any, height: Any,
+               azimuth: Any, tolerance: Any, method: Any, rtol: Any, atol: Any, max_steps: Any,
+               max_evaluations: Any, max_total_steps: Any, spin: Any) -> _AimSetup:
+    """Validate and lower an AimProblem's arguments (each refused with the field named)."""
+    environment = environment_from(environment, gravity)
+    x, y = analytic.target_si(target)
+    h = _length(height, "height")
+    v = None if speed is None else _launch_speed(speed)
+    tol = _length(tolerance, "tolerance")
+    if not tol > 0.0:
+        raise InputError("tolerance", tolerance, "a miss distance > 0 m, e.g. '1e-6 m'")
+    rtol, atol = check_solver_options(method, rtol, atol, max_steps)
+    limits.integer(max_evaluations, "max_evaluations", 10, limits.MAX_EVALUATIONS)
+    limits.integer(max_total_steps, "max_total_steps", 1, limits.MAX_TOTAL_STEPS)
+    psi = to_si(azimuth, "angle", "azimuth")
+    spin = Spin.from_spec(spin, "spin")
+    if spin is not None and spin.axis == "gyro":
+        raise InputError("spin.axis", "gyro", "backspin, topspin, sidespin-right, "
+                         "sidespin-left or a vector: a gyro axis follows the launch angle, "
+                         "which a search varies")
+    spin_vector = None if spin is None else spin.vector(0.0, psi)
+    if spin_vector is not None:
+        spin_vector.setflags(write=False)
+    force = lowering.force_model(body, environment)
+    # workspaces are shared by problems of the same geometry (per thread, see _kernel);
+    # the force model stands for body and environment (one per equal pair)
+    kernel_key = (x, y, h, psi, method, max_steps, rtol, atol, force, spin)
+    return _AimSetup(x, y, h, v, tol, psi, spin, spin_vector, force, rtol, atol, kernel_key,
+                     min(y, h) - max(x, 10.0))
+
+
+_SETUPS: dict[tuple, _AimSetup] = {}  #: setups by their arguments (of plain types)
+_SETUPS_SIZE = 256  # the oldest entry goes first when full
+_NUMBER = (float, int)
+
+
+def _setup_key(target: Any, speed: Any, body: Any, environment: Any, gravity: Any, height: Any,
+               azimuth: Any, tolerance: Any, method: Any, rtol: Any, atol: Any,
+               max_steps: Any, max_evaluations: Any, max_total_steps: Any,
+               spin: Any) -> tuple | None:
+    """The key under which an AimProblem's setup is remembered, or None (not
+    remembered): only arguments of plain types, whose equal values validate and lower
+    alike: quantities as strings, a str method, int or float tolerances, int budgets,
+    a Body and an Environment (immutable, compared by value) or None.  The types of the
+    numbers are part of the key."""
+    if not (type(target) in (tuple, list) and len(target) == 2 and type(target[0]) is str
+            and type(target[1]) is str and (speed is None or type(speed) is str)
+            and type(height) is str and type(azimuth) is str and type(tolerance) is str
+            and (gravity is None or type(gravity) is str) and (spin is None or type(spin) is str)
+            and type(method) is str and type(rtol) in _NUMBER and type(atol) in _NUMBER
+            and type(max_steps) is int and type(max_evaluations) is int
+            and type(max_total_steps) is int
+            and (body is None or isinstance(body, Body))
+            and (environment is None or isinstance(environment, Environment))):
+        return None
+    return (target[0], target[1], speed, height, azimuth, tolerance, gravity, spin, method,
+            rtol, atol, max_steps, max_evaluations, max_total_steps, type(rtol), type(atol),
+            body, environment)
+
+
 def _solve_call(method: Any) -> Any:
     """A public search of AimProblem: one solve call, whose flights together attempt at
     most ``max_total_steps`` steps (searches it makes itself share that budget)."""
@@ -477,44 +762,42 @@ class AimProblem:
                  max_steps: int = DEFAULT_MAX_STEPS,
                  max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
                  max_total_steps: int = DEFAULT_MAX_TOTAL_STEPS, spin: Any = None):
-        environment = environment_from(environment, gravity)
-        x, y = analytic.target_si(target)
-        h = _length(height, "height")
-        self.speed = None if speed is None else _launch_speed(speed)
-        tol = _length(tolerance, "tolerance")
-        if not tol > 0.0:
-            raise InputError("tolerance", tolerance, "a miss distance > 0 m, e.g. '1e-6 m'")
-        rtol, atol = check_solver_options(method, rtol, atol, max_steps)
-        limits.integer(max_evaluations, "max_evaluations", 10, limits.MAX_EVALUATIONS)
-        limits.integer(max_total_steps, "max_total_steps", 1, limits.MAX_TOTAL_STEPS)
+        key = _setup_key(target, speed, body, environment, gravity, height, azimuth, tolerance,
+                         method, rtol, atol, max_steps, max_evaluations, max_total_steps, spin)
+        setup = None
+        if key is not None:
+            try:
+                setup = _SETUPS.get(key)
+            except TypeError:  # an unhashable body or environment: validated every time
+                key = None
+        if setup is None:
+            setup = _aim_setup(target, speed, body, environment, gravity, height, azimuth,
+                               tolerance, method, rtol, atol, max_steps, max_evaluations,
+                               max_total_steps, spin)
+            if key is not None:
+                if len(_SETUPS) >= _SETUPS_SIZE:
+                    del _SETUPS[next(iter(_SETUPS))]
+                _SETUPS[key] = setup
+        (self.x, self.y, self.height, self.speed, self.tolerance, self.azimuth, self.spin,
+         self._spin_vector, self.force, self._rtol, self._atol, self._kernel_key,
+         self._floor_y) = setup
         self.max_total_steps = int(max_total_steps)
-        self._spent = 0        # attempted steps of the finished searches of this solve call
-        self._depth = 0        # nesting of public solve calls (the budget is per outer call)
-        self.x, self.y, self.height, self.tolerance = x, y, h, tol
-        self.azimuth = to_si(azimuth, "angle", "azimuth")
-        self.spin = Spin.from_spec(spin, "spin")
-        if self.spin is not None and self.spin.axis == "gyro":
-            raise InputError("spin.axis", "gyro", "backspin, topspin, sidespin-right, "
-                             "sidespin-left or a vector: a gyro axis follows the launch angle, "
-                             "which a search varies")
-        self._spin_vector = None if self.spin is None else self.spin.vector(0.0, self.azimuth)
         self.max_evaluations = max_evaluations
-        self.force = lowering.force_model(body, environment)
+        self._method = method
+        self._max_steps = max_steps
         self.gravity = self.force.gravity
         self.vacuum = self.force.drag is None
-        self._method = method
-        self._rtol, self._atol = rtol, atol
-        self._max_steps = max_steps
-        # kernels are shared by problems of the same geometry (per thread, see _kernels)
-        self._kernel_key = (x, y, h, self.azimuth, method, max_steps, rtol, atol, body,
-                            environment, self.spin)
+        self._spent = 0        # attempted steps of the finished searches of this solve call
+        self._depth = 0        # nesting of public solve calls (the budget is per outer call)
         self._last: Workspace | None = None
         self._mine: dict[tuple, Workspace] = {}  # workspaces this problem has used
 
     # --- workspace plumbing -----------------------------------------------------------
-    def _kernel(self, floor: float, distance: float | None = None) -> Workspace:
+    def _kernel(self, floor: float, distance: float | None = None, *,
+                reset: bool = True) -> Workspace:
         """The workspace of the searches at this floor (and target distance), reset for
-        a new search; built once per geometry and thread."""
+        a new search (or, with ``reset`` False, its ``budget`` set for the search's first
+        compiled call to reset it); built once per geometry and thread."""
         k = self._mine.get((floor, distance))
         if k is None:
             store = _workspaces()
@@ -534,7 +817,10 @@ class AimProblem:
             self._spent += self._last.steps
             self._last.counters[lay.C_STEPS] = 0.0
         # each search: max_evaluations flights; the call's steps: what is left of the budget
-        k.reset(self._ftol, self.max_evaluations, float(self.max_total_steps - self._spent))
+        k.budget = (self._ftol, float(self.max_evaluations),
+                    float(self.max_total_steps - self._spent))
+        if reset:
+            k.reset(*k.budget)
         self._last = k
         return k
 
@@ -564,7 +850,8 @@ class AimProblem:
         return 0 if self._last is None else self._last.evaluations
 
     def _floor(self) -> float:
-        return min(self.y, self.height) - max(self.x, 10.0)
+        """The floor of the miss flights (well below both launch and target)."""
+        return self._floor_y
 
     def _check(self, code: int, k: Workspace, what: str) -> None:
         if code in (inv.INV_FLIGHT_FAILED, inv.INV_MAX_EVALS) and \
@@ -613,14 +900,14 @@ class AimProblem:
         return self._answer(k, angle, err)
 
     def _answer(self, k: Workspace, angle: float, err: float) -> AimSolution:
-        r = k.result
+        r = k.result.tolist()
         v = lay.R_STATE + lay.S_VELOCITY
         vx, vy, vz = r[v], r[v + 1], r[v + 2]
         vh = math.hypot(vx, vz)
-        miss = abs(float(r[lay.R_MISS]))
-        return AimSolution(float(angle), float(r[lay.R_T]), math.sqrt(vh * vh + vy * vy),
+        miss = abs(r[lay.R_MISS])
+        return AimSolution(float(angle), r[lay.R_T], math.sqrt(vh * vh + vy * vy),
                            math.atan2(-vy, vh), miss, float(err),
-                           bool(miss + err <= self.tolerance))
+                           miss + err <= self.tolerance)
 
     def _miss(self, k: Workspace, x: float, fixed: float, vary: int = inv.VARY_ANGLE) -> float:
         """One flight: the miss with the angle (or, with VARY_SPEED, the speed) at x."""
@@ -634,10 +921,6 @@ class AimProblem:
         """Searches stop once the miss is below this (a fraction of the tolerance, so the
         answer meets it with room for the integrator's own error)."""
         return 0.5 * self.tolerance
-
-    def _xtol(self, slope: float) -> float:
-        # angle tolerance that keeps the miss well inside the distance tolerance
-        return max(0.01 * self.tolerance / max(abs(slope), self.x), _XTOL_FLOOR)
 
     # The lofted and global roots have no slope estimate: |dm/dtheta| ~ x / cos^2(theta)
     # grows without bound towards 90 deg (e.g. ~2e3 m/rad at 86 deg and x = 12 m), so an
@@ -751,13 +1034,13 @@ class AimProblem:
         if branch not in _BRANCHES:
             raise InputError("branch", branch, "'both', 'flat' or 'lofted'")
         v = self._speed(speed)
-        k = self._kernel(self._floor())
+        k = self._kernel(self._floor(), reset=branch == "lofted")  # (else the flat call does)
         found: list[AimSolution] = []
-        flat = self._flat_from_vacuum_guess(k, v) if branch != "lofted" else None
+        flat = self._flat(k, v) if branch != "lofted" else None
         if flat is not None:
-            found.append(self._solution(k, flat, fixed=v))
+            found.append(flat)
             if branch == "both":
-                lofted = self._lofted_above(k, v, flat)
+                lofted = self._lofted_above(k, v, flat._angle)
                 if lofted is not None:
                     found.append(self._solution(k, lofted, fixed=v))
         else:
@@ -765,21 +1048,14 @@ class AimProblem:
         self._finish(k)
         return tuple(found)
 
-    def _flat_from_vacuum_guess(self, k: Workspace, v: float) -> float | None:
-        flat_v, _ = kin.angles_through(self.x, self.y - self.height, v, self.gravity)
-        if not math.isfinite(flat_v):
-            return None
-        slope = self.x / math.cos(flat_v) ** 2 * (
-            1.0 - self.gravity * self.x * math.tan(flat_v) / (v * v))
-        if slope <= 0.05 * self.x:  # near the edge of reach: the guess is no good
-            return None
-        code, angle = k.flat_root(float(flat_v), slope, v, self._xtol(slope))
-        if code == inv.INV_NO_BRACKET:
+    def _flat(self, k: Workspace, v: float) -> AimSolution | None:
+        """The flat answer from the vacuum angle (one compiled call,
+        :func:`_flat_solution`), verified; None where the global scan must find it."""
+        code, angle, err = k.flat_solution(v, self.tolerance)
+        if code == _NO_START or code == inv.INV_NO_BRACKET:
             return None
         self._check(code, k, "flat solution")
-        if self._closed_on_a_jump(k):
-            return None
-        return angle
+        return self._answer(k, angle, err)
 
     def _vacuum_root_in(self, k: Workspace, v: float, lo: float, hi: float) -> float | None:
         """A closed-form (vacuum) root strictly inside (lo, hi) that already hits within
@@ -974,12 +1250,13 @@ def _parallel(function):
 
 
 @jit
-def _flat_root_of_target(row, static, index, scratch, iout):
-    """One target's flat search (its target row ``row``, see ``layout.G_*``) on its own
+def _flat_solution_of_target(row, tolerance, static, index, scratch, iout):
+    """One target's flat answer (its target row ``row``, see ``layout.G_*``) on its own
     copy of a workspace's arrays: the target's slots and its two event rows (the plane at
     the distance, the floor) rewritten as ``lowering.aim_problem`` writes them, the
-    counters and the first step reset as ``Workspace.reset`` does; returns (status,
-    angle)."""
+    counters and the first step reset as ``Workspace.reset`` does, then
+    :func:`_flat_solution` as ``AimProblem.angles`` calls it; returns its (status,
+    angle, error estimate)."""
     distance, floor = row[lay.G_DISTANCE], row[lay.G_FLOOR]
     events = lay.problem_view(static, index, np.zeros(1 + lay.N_STATE)).events
     aim = lay.aim_view(scratch)
@@ -994,20 +1271,16 @@ def _flat_root_of_target(row, static, index, scratch, iout):
     for k in range(lay.N_COUNTERS):
         aim.counters[k] = 0.0
     lay.controls_view(static, index).ctl[lay.C_FIRST_STEP] = 0.0
-    aim.settings[lay.X_XTOL] = row[lay.G_XTOL]
-    return _flat_root(row[lay.G_GUESS], row[lay.G_SLOPE], row[lay.G_SPEED], static, index,
-                      scratch, iout)
+    return _flat_solution(row[lay.G_SPEED], tolerance, static, index, scratch, iout)
 
 
 def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_threads, out):
-    """For each target row i (``layout.target_rows``): the search
-    :meth:`AimProblem._flat_from_vacuum_guess` makes (``_flat_root`` from its guess with
-    its slope, speed and angle tolerance) on the workspace of target i
-    (:func:`_flat_root_of_target`), and the answer's verification (:func:`_verify`) as
-    ``AimProblem._solution`` makes it; status INV_NO_BRACKET where the search closed on
-    a jump (as ``_closed_on_a_jump``).  Chunks of targets run in parallel, each on its
-    own copy of the arrays of ``lowering.aim_problem``.  ``out`` = (status, angles,
-    results (n, N_RESULT), errors, evals), one row per target."""
+    """For each target row i (``layout.target_rows``): the flat answer
+    ``AimProblem.angles`` finds from the vacuum angle (:func:`_flat_solution`, verified)
+    on the workspace of target i (:func:`_flat_solution_of_target`).  Chunks of targets
+    run in parallel, each on its own copy of the arrays of ``lowering.aim_problem``.
+    ``out`` = (status, angles, results (n, N_RESULT), errors, evals), one row per
+    target."""
     status, angles, results, errors, evals = out
     bounds = chunk_bounds(rows.shape[0], n_threads)
     for c in numba.prange(bounds.shape[0] - 1):
@@ -1015,16 +1288,11 @@ def _flat_roots_many_py(rows, tolerance, static0, index, scratch0, iout0, n_thre
         scratch = scratch0.copy()
         iout = iout0.copy()
         for i in range(bounds[c], bounds[c + 1]):
-            code, angle = _flat_root_of_target(rows[i], static, index, scratch, iout)
-            errors[i] = math.nan
-            if code == inv.INV_OK:
-                if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
-                    code = inv.INV_NO_BRACKET
-                else:
-                    errors[i] = _verify(angle, inv.VARY_ANGLE, rows[i][lay.G_SPEED], static,
-                                        index, scratch, iout)[0]
+            code, angle, err = _flat_solution_of_target(rows[i], tolerance, static, index,
+                                                        scratch, iout)
             status[i] = code
             angles[i] = angle
+            errors[i] = err
             for k in range(lay.N_RESULT):
                 results[i, k] = scratch[lay.A_RESULT + k]
             evals[i] = scratch[lay.A_COUNTERS + lay.C_EVALS]
@@ -1068,13 +1336,12 @@ def _fill_columns(columns: dict[str, np.ndarray], j: np.ndarray, angle: np.ndarr
 class _TargetBatch:
     """Many targets (x[i], y[i]) at speed[i] (SI arrays) for one launcher, body and
     environment, set up as :class:`AimProblem` sets up one (checks included): each
-    target's vacuum angles, its flat search's start and slope, its angle tolerance and
-    floor; ``ok`` marks the targets whose search the batch can start."""
+    target's vacuum angles and floor; ``ok`` marks the targets the batch searches (all
+    valid ones: a target whose search needs the global scan is handed back to
+    :class:`AimProblem` by the compiled search's status)."""
 
     def __init__(self, x: Any, y: Any, speed: Any, body: Body | None,
                  environment: Environment | None, options: dict[str, Any]):
-        from .units import Q_
-
         x, y, speed = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
                                           np.asarray(speed, dtype=float))
         self.x, self.y, self.speed = (np.ascontiguousarray(a).reshape(-1) for a in (x, y, speed))
@@ -1085,8 +1352,7 @@ class _TargetBatch:
             return
         probe = self.probe = self.problem(0)
         g = probe.gravity
-        self.guess, self.slope, self.xtol, self.floor, self.vacuum_flat, self.vacuum_lofted = (
-            np.full(n, math.nan) for _ in range(6))
+        self.floor, self.vacuum_flat, self.vacuum_lofted = (np.full(n, math.nan) for _ in range(3))
         for i in range(n):
             xi, yi, vi = float(self.x[i]), float(self.y[i]), float(self.speed[i])
             if not (xi > 0.0 and math.isfinite(yi) and vi > 0.0 and math.isfinite(vi)):
@@ -1096,14 +1362,7 @@ class _TargetBatch:
             self.floor[i] = min(yi, probe.height) - max(xi, 10.0)
             flat_v, lofted_v = kin.angles_through(xi, yi - probe.height, vi, g)
             self.vacuum_flat[i], self.vacuum_lofted[i] = float(flat_v), float(lofted_v)
-            if not math.isfinite(flat_v):
-                continue
-            slope = xi / math.cos(flat_v) ** 2 * (1.0 - g * xi * math.tan(flat_v) / (vi * vi))
-            if slope <= 0.05 * xi:
-                continue
-            self.guess[i], self.slope[i] = float(flat_v), slope
-            self.xtol[i] = max(0.01 * probe.tolerance / max(abs(slope), xi), _XTOL_FLOOR)
-            self.ok[i] = True
+        self.ok[:] = True
 
     def problem(self, i: int) -> AimProblem:
         """Target i's own AimProblem (the single solver)."""
@@ -1122,8 +1381,7 @@ class _TargetBatch:
                                       float(self.floor[first]), o["method"], probe._rtol,
                                       probe._atol, o["max_steps"])
         Workspace(arrays).reset(probe._ftol, o["max_evaluations"], float(probe.max_total_steps))
-        rows = lay.target_rows(self.guess[idx], self.slope[idx], self.speed[idx],
-                               self.xtol[idx], self.x[idx], self.y[idx], self.floor[idx],
+        rows = lay.target_rows(self.speed[idx], self.x[idx], self.y[idx], self.floor[idx],
                                self.vacuum_flat[idx], self.vacuum_lofted[idx])
         return arrays, rows
 
@@ -1151,7 +1409,7 @@ def flat_angles_many(x: np.ndarray, y: np.ndarray, speed: np.ndarray, body: Body
     arrays), from one launch height and azimuth, for one body and environment.
 
     Each target's search is exactly the one ``AimProblem(...).angles(branch="flat")``
-    makes first (the Newton/secant start from the vacuum angle), run in parallel; a
+    makes first (the drop-model steps from the flat-fire start), run in parallel; a
     target whose search cannot prove its branch there (near the edge of reach, a
     headwind, a failed trial flight) is solved by ``AimProblem`` itself, one by one.
     So every answer is the single solver's.  Returns arrays: ``angle_rad``,
@@ -1203,11 +1461,10 @@ _NEEDS_SINGLE = 1  #: a target whose search must be run by AimProblem itself
 
 
 @jit
-def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
-    """Verify the answer ``angle`` (:func:`_verify`); if its verified miss meets
-    ``tolerance``, write (angle, its result slots, the error estimate) into ``out`` and
-    return True, else False (the single solver returns it flagged)."""
-    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+def _stored_if_met(angle, err, tolerance, scratch, out):
+    """If the verified miss in the result slots (error estimate ``err``) meets
+    ``tolerance``, write (angle, the result slots, err) into ``out`` and return True,
+    else False (the single solver returns it flagged)."""
     if abs(scratch[_MISS]) + err > tolerance:
         return False
     out[0] = angle
@@ -1215,6 +1472,14 @@ def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
         out[1 + k] = scratch[lay.A_RESULT + k]
     out[1 + lay.N_RESULT] = err
     return True
+
+
+@jit
+def _verified_into(angle, speed, tolerance, static, index, scratch, iout, out):
+    """Verify the answer ``angle`` (:func:`_verify`) and store it as
+    :func:`_stored_if_met` does."""
+    err = _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch, iout)[0]
+    return _stored_if_met(angle, err, tolerance, scratch, out)
 
 
 @jit
@@ -1229,11 +1494,10 @@ def _both_roots_of_target(row, tolerance, static, index, scratch, iout, flat_out
         flat_out[k] = math.nan
         lofted_out[k] = math.nan
     speed = row[lay.G_SPEED]
-    code, flat = _flat_root_of_target(row, static, index, scratch, iout)
-    miss = scratch[_MISS]
-    if code != inv.INV_OK or abs(miss) > max(100.0 * tolerance, _JUMP_MISS):
+    code, flat, err = _flat_solution_of_target(row, tolerance, static, index, scratch, iout)
+    if code != inv.INV_OK:
         return _NEEDS_SINGLE
-    if not _verified_into(flat, speed, tolerance, static, index, scratch, iout, flat_out):
+    if not _stored_if_met(flat, err, tolerance, scratch, flat_out):
         return _NEEDS_SINGLE  # the single solver flags it
     limit = inv.ANGLE_LIMIT
     scratch[_XTOL] = 1e-10
