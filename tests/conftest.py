@@ -53,3 +53,30 @@ def drag_params(gravity: float, k: float):
     p[core_rhs.P_VISCOSITY] = 1.0
     p[core_rhs.P_SOUND] = 1.0
     return p
+
+
+def scipy_flat_angle(mass: float, cd: float, diameter: float, rho: float, gravity: float,
+                     speed: float, height: float, distance: float, target_height: float) -> float:
+    """The flat launch angle [rad] through (distance, target_height) of a ball with
+    constant Cd from scipy alone, an independent reference: DOP853 over x (the plane
+    x = distance is the end of the integration, no event location) at rtol 1e-13 with
+    the state (t, y, vx, vy), brentq on theta in [0, 10 deg] to 1e-15 rad."""
+    import math
+
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    k = rho * cd * math.pi * diameter ** 2 / 4 / (2 * mass)
+
+    def rhs(x, s):  # independent variable x
+        _, _, vx, vy = s
+        v = math.hypot(vx, vy)
+        return [1.0 / vx, vy / vx, -k * v, (-gravity - k * v * vy) / vx]
+
+    def miss(theta):
+        s0 = [0.0, height, speed * math.cos(theta), speed * math.sin(theta)]
+        sol = solve_ivp(rhs, (0.0, distance), s0, method="DOP853", rtol=1e-13, atol=1e-14)
+        assert sol.success
+        return sol.y[1, -1] - target_height
+
+    return brentq(miss, 0.0, math.radians(10.0), xtol=1e-15, rtol=8.9e-16)

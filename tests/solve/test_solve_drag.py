@@ -16,12 +16,10 @@ import numpy as np
 import pytest
 from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 import ballistica as bl
 from ballistica import solve
-from conftest import MM, NM, UM
+from conftest import MM, NM, UM, scipy_flat_angle
 
 G = 9.81
 ENV = bl.Environment(gravity="9.81 m/s^2")  # ISA sea-level air, fixed density
@@ -135,23 +133,9 @@ def test_drag_needs_a_higher_flat_angle_than_the_vacuum():
 
 @pytest.fixture(scope="module")
 def own_reference_deg():
-    """The reference angle from scipy alone: DOP853 at rtol 1e-13 over x (so that the
-    plane x = 20 m is the end of the integration, no event location), brentq on theta."""
-    k = PEER_RHO * PEER_CD * math.pi * PEER_D ** 2 / 4 / (2 * PEER_MASS)
-
-    def rhs(x, s):  # s = (t, y, vx, vy), independent variable x
-        t, y, vx, vy = s
-        speed = math.hypot(vx, vy)
-        return [1.0 / vx, vy / vx, -k * speed, (-G - k * speed * vy) / vx]
-
-    def miss(theta):
-        s0 = [0.0, 2.5, 30.0 * math.cos(theta), 30.0 * math.sin(theta)]
-        sol = solve_ivp(rhs, (0.0, 20.0), s0, method="DOP853", rtol=1e-13, atol=1e-14)
-        assert sol.success
-        return sol.y[1, -1] - 1.0
-
-    theta = brentq(miss, 0.0, math.radians(10.0), xtol=1e-15, rtol=8.9e-16)
-    return math.degrees(theta)
+    """The reference angle from scipy alone (conftest.scipy_flat_angle) [deg]."""
+    return math.degrees(scipy_flat_angle(PEER_MASS, PEER_CD, PEER_D, PEER_RHO, G, 30.0, 2.5,
+                                         20.0, 1.0))
 
 
 def test_own_reference_confirms_the_quoted_digits(own_reference_deg):

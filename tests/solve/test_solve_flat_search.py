@@ -18,13 +18,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 import ballistica as bl
 from ballistica import analytic, presets, search, solve
 from ballistica.core import kinematics as kin
-from conftest import NM
+from conftest import NM, scipy_flat_angle
 
 G = 9.81
 # the benchmark's shot (benchmarks/aim.py, peers.md section 3.4): 57 g, 6.7 cm, Cd 0.55,
@@ -38,22 +36,8 @@ SHOT = dict(target=("20 m", "1 m"), speed="30 m/s", body=BALL, environment=AIR,
 
 @pytest.fixture(scope="module")
 def scipy_angle() -> float:
-    """The benchmark shot's flat angle [rad] from scipy alone: DOP853 over x (the plane
-    x = 20 m is the end of the integration) at rtol 1e-13, brentq on theta."""
-    k = RHO * CD * math.pi * D ** 2 / 4 / (2 * MASS)
-
-    def rhs(x, s):  # s = (t, y, vx, vy), independent variable x
-        _, _, vx, vy = s
-        speed = math.hypot(vx, vy)
-        return [1.0 / vx, vy / vx, -k * speed, (-G - k * speed * vy) / vx]
-
-    def miss(theta):
-        s0 = [0.0, 2.5, 30.0 * math.cos(theta), 30.0 * math.sin(theta)]
-        sol = solve_ivp(rhs, (0.0, 20.0), s0, method="DOP853", rtol=1e-13, atol=1e-14)
-        assert sol.success
-        return sol.y[1, -1] - 1.0
-
-    return brentq(miss, 0.0, math.radians(10.0), xtol=1e-15, rtol=8.9e-16)
+    """The benchmark shot's flat angle [rad] from scipy alone (conftest.scipy_flat_angle)."""
+    return scipy_flat_angle(MASS, CD, D, RHO, G, 30.0, 2.5, 20.0, 1.0)
 
 
 def test_benchmark_shot_with_defaults_is_within_1e_9_deg_in_four_flights(scipy_angle):
