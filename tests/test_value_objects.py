@@ -211,7 +211,7 @@ ERRORS = [
     ('Body diameter unit', lambda: bl.Body(mass="57 g", diameter="6.7 kg"),
      "body.diameter: got '6.7 kg'; allowed: a length with a unit, such as '2.5 m' or '100 yd' (6.7 kg has dimension [mass], not [length])"),
     ('Body area', lambda: bl.Body(mass="57 g", diameter="6.7 cm", area="-1 cm^2"),
-     "body.area: got '-1 cm^2'; allowed: a area > 0"),
+     "body.area: got '-1 cm^2'; allowed: an area > 0"),
     ('Body drag', lambda: bl.Body(mass="57 g", diameter="6.7 cm", drag="bogus"),
      "body.drag: got 'bogus'; allowed: a drag coefficient (e.g. 0.47), 'none', 'morrison', a table name (g1, g7, smooth-sphere, rough-sphere, g2, g5, g6, g8, gi, gs, ra4, soccer-ball) or a .csv/.xlsx file"),
     ('Body g1 bare', lambda: bl.Body(mass="57 g", diameter="6.7 cm", drag=bl.drag.table("g1")),

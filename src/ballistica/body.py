@@ -31,7 +31,7 @@ class BodySI(NamedTuple):
 def _positive(value: QuantityLike, dimension: str, field: str) -> float:
     x = to_si(value, dimension, field)
     if x <= 0.0:
-        raise InputError(field, value, f"a {dimension} > 0")
+        raise InputError(field, value, f"{'an' if dimension[0] in 'aeiou' else 'a'} {dimension} > 0")
     return x
 
 
