@@ -27,7 +27,7 @@ Rules the loop keeps (the contract tests check):
    that passes one anyway is taken again, shorter, to end on it;
 7. no sample holds a subnormal component: after an accepted step such components
    (below 2.2e-308 in size, a velocity drag has decayed away) are set to zero and the
-   derivative there is evaluated again (:func:`flush_subnormal`; subnormal arithmetic
+   derivative there is evaluated again (:func:`settle_end`; subnormal arithmetic
    is ~10x slower, ``tests/flight/test_flight_subnormal.py``).
 
 :func:`run` is the plain-Python entry that allocates buffers and unpacks results.
@@ -93,6 +93,18 @@ def flush_subnormal(a):
             a[k] = 0.0
             flushed = True
     return flushed
+
+
+@kernel
+def settle_end(t_end, y_new, prob, f_end):
+    """After a step to (t_end, y_new) with f_end = f(t_end, y_new): flush subnormal
+    components of y_new (:func:`flush_subnormal`) and, if there were any, evaluate
+    f_end again at the flushed state, so that the next step starts from what a replay
+    from the stored sample computes.  Returns the table-domain flag of that evaluation
+    and the number of evaluations (0 or 1)."""
+    if flush_subnormal(y_new):
+        return rhs(t_end, y_new, prob, f_end), 1
+    return 0, 0
 
 
 @kernel
@@ -303,11 +315,9 @@ def integrate_views(prob, method, controls, output, work):
                 arg_lift = new_lift
                 landing = False
             accepted += 1
-            if flush_subnormal(y_new):
-                # the derivative at the end follows the flushed state (and the next
-                # step's first stage is f(y_new), as a replay from the sample computes it)
-                step_flags |= rhs(t + h_try, y_new, prob, K[n_stages])
-                nfev += 1
+            flag, spent = settle_end(t + h_try, y_new, prob, K[n_stages])
+            step_flags |= flag
+            nfev += spent
             # events inside this step, in time order; the dense output is built only
             # for a step that may hold a firing (or when the caller keeps it)
             t_end = t_max if lands_on_t_max else t + h_try
@@ -384,8 +394,6 @@ def integrate_views(prob, method, controls, output, work):
                 g_old[e] = g_new[e]
                 r_old[e] = r_new[e]
             if adaptive:
-                # after a step shortened to end on a knot, go on with the width the
-                # controller had asked for before the knot cut it
                 h = h_try * factor
                 if landed:
                     # the step was cut short to end on a knot: go on with at most the
@@ -423,8 +431,7 @@ def dense_pieces_views(prob, method, t, y, h):
     for i in range(n_steps):
         rhs(t[i], y[i], prob, K[0])
         rk_step(t[i], y[i], h[i], method, K, prob, y_new, ytmp)
-        if flush_subnormal(y_new):  # as integrate_views does after accepting the step
-            rhs(t[i] + h[i], y_new, prob, K[method.n_stages])
+        settle_end(t[i] + h[i], y_new, prob, K[method.n_stages])  # as integrate_views does
         if method.n_total > method.n_stages + 1:
             rk_dense_stages(t[i], y[i], h[i], method, K, prob, ytmp)
         dense_coefficients(h[i], K, method.P, method.n_total, method.degree, q[i])
@@ -595,7 +602,6 @@ def run_packed(static: np.ndarray, index: np.ndarray, start: np.ndarray,
         z = sizes_of(index)
 
 
-
 # --- one flight with the validity-range extremes of its samples ------------------------------
 # fly() checks every flight's samples against the stated validity ranges of the body's drag
 # and lift models; taking those extremes inside the flight's own compiled call crosses the
@@ -631,6 +637,7 @@ def run_with_extremes(static: np.ndarray, index: np.ndarray, start: np.ndarray,
     raw = run_packed(static, index, start, sizes)  # grows the buffers and flies again
     extremes_along(static, index, raw.y, extremes)
     return raw, extremes
+
 
 def pack(p: np.ndarray, events: np.ndarray, method: Tableau, ctl: np.ndarray | None = None, *,
          table: np.ndarray | None = None, tables: np.ndarray | None = None,
