@@ -228,6 +228,14 @@ def curvature_from_history(a0, r0, a1, r1, h):
 
 
 @kernel
+def _rate_change(prob, which, y1, f1, rate, eps, tmp):
+    """(rate of table ``which``'s argument at y1 = y + eps f0, with f1 = f(y1), minus
+    ``rate``, its rate at y) / eps: the argument's curvature by differences."""
+    a1 = table_argument(prob, y1, which)
+    return (argument_rate(prob, which, y1, f1, a1, eps, tmp) - rate) / eps
+
+
+@kernel
 def aim(prob, y, f0, args, skips, history, h, on_knot, work):
     """The step width that ends on the first interior knot either table is predicted to
     reach within h (h itself if none), the number of right-hand-side evaluations
@@ -256,19 +264,18 @@ def aim(prob, y, f0, args, skips, history, h, on_knot, work):
         return h, 0, rate_drag, rate_lift
     curv_drag = curvature_from_history(history[1], history[2], a_drag, rate_drag, h_prev)
     curv_lift = curvature_from_history(history[3], history[4], a_lift, rate_lift, h_prev)
+    need_drag = j_drag != NO_KNOT and not math.isfinite(curv_drag)
+    need_lift = j_lift != NO_KNOT and not math.isfinite(curv_lift)
     spent = 0
-    if (j_drag != NO_KNOT and not math.isfinite(curv_drag)) or \
-            (j_lift != NO_KNOT and not math.isfinite(curv_lift)):
+    if need_drag or need_lift:  # no history (the first step): one evaluation at y + eps f0
         for k in range(N_STATE):
             ytmp[k] = y[k] + eps * f0[k]
         rhs(0.0, ytmp, prob, ftmp)  # (the equations of motion do not depend on t)
         spent = 1
-        if j_drag != NO_KNOT and not math.isfinite(curv_drag):
-            a1 = table_argument(prob, ytmp, T_DRAG)
-            curv_drag = (argument_rate(prob, T_DRAG, ytmp, ftmp, a1, eps, tmp) - rate_drag) / eps
-        if j_lift != NO_KNOT and not math.isfinite(curv_lift):
-            a1 = table_argument(prob, ytmp, T_LIFT)
-            curv_lift = (argument_rate(prob, T_LIFT, ytmp, ftmp, a1, eps, tmp) - rate_lift) / eps
+        if need_drag:
+            curv_drag = _rate_change(prob, T_DRAG, ytmp, ftmp, rate_drag, eps, tmp)
+        if need_lift:
+            curv_lift = _rate_change(prob, T_LIFT, ytmp, ftmp, rate_lift, eps, tmp)
     tau = h
     if j_drag != NO_KNOT:
         tau = min(tau, _crossing_time(prob.tables[T_DRAG, 0, j_drag] - a_drag, rate_drag,
