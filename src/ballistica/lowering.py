@@ -531,23 +531,22 @@ def fly_batch(problem: FlightProblem, starts: np.ndarray, params: np.ndarray,
 
 
 def batch_columns(res: BatchFlights, launch_at: np.ndarray, apex: int,
-                  listed: Sequence[int]) -> tuple[tuple[str, ...], np.ndarray]:
-    """The summary and end-state columns of a batch's flights, and (t, x, y, z) of the
-    first firing of each event index in ``listed``, computed in one compiled pass
-    (:func:`ballistica.core.batch.flight_columns`): (row names, array (rows, N)) with
-    the names of ``core.batch.SUMMARY_ROWS`` first, then ``#k_t_s``, ``#k_x_m`` ...
-    for the k-th listed event (the caller names them)."""
+                  events: Sequence[tuple[int, str]]) -> dict[str, np.ndarray]:
+    """The summary and end-state columns of a batch's flights (names
+    ``core.batch.SUMMARY_ROWS``) and, for each (index, name) in ``events``, the time and
+    position of that event's first firing (``<name>_t_s``, ``<name>_x_m`` ...), computed
+    in one compiled pass (:func:`ballistica.core.batch.flight_columns`); the columns are
+    rows of one array."""
     from .core import batch as core_batch
 
-    listed_a = np.asarray(listed, dtype=np.int64)
-    n = res.t_end.shape[0]
-    columns = np.empty((core_batch.N_SUMMARY + 4 * len(listed_a), n))
+    listed = np.array([e for e, _ in events], dtype=np.int64)
+    columns = np.empty((core_batch.N_SUMMARY + 4 * len(listed), res.t_end.shape[0]))
     core_batch.flight_columns(res.t_end, res.position_end, res.velocity_end, res.event_t,
                               res.event_position, np.ascontiguousarray(launch_at, dtype=float),
-                              int(apex), listed_a, columns)
-    names = core_batch.SUMMARY_ROWS + tuple(f"#{k}_{c}" for k in range(len(listed_a))
+                              int(apex), listed, columns)
+    names = core_batch.SUMMARY_ROWS + tuple(f"{name}_{c}" for _, name in events
                                             for c in ("t_s", "x_m", "y_m", "z_m"))
-    return names, columns
+    return dict(zip(names, columns))
 
 
 # --- a search's miss flights ---------------------------------------------------------------------

@@ -307,8 +307,7 @@ def test_compiled_columns_follow_the_summary_rules():
                                 np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
                                 np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
                                 np.zeros(n, dtype=np.int64))
-    names, block = lowering.batch_columns(res, y0, apex, [0, 2])
-    col = dict(zip(names, block))
+    col = lowering.batch_columns(res, y0, apex, [(0, "first"), (2, "third")])
     top_is_end = pos[:, 1] > y0[:, 1]
     top_t = np.where(top_is_end, t_end, 0.0)
     top_p = np.where(top_is_end[:, None], pos, y0)
@@ -324,9 +323,9 @@ def test_compiled_columns_follow_the_summary_rules():
         "impact_angle_deg": np.degrees(np.arctan2(-vel[:, 1], vh)),
         "end_x_m": pos[:, 0], "end_y_m": pos[:, 1], "end_z_m": pos[:, 2],
         "end_vx_mps": vel[:, 0], "end_vy_mps": vel[:, 1], "end_vz_mps": vel[:, 2],
-        "#0_t_s": ev_t[:, 0], "#0_x_m": ev_p[:, 0, 0], "#0_y_m": ev_p[:, 0, 1],
-        "#0_z_m": ev_p[:, 0, 2], "#1_t_s": ev_t[:, 2], "#1_x_m": ev_p[:, 2, 0],
-        "#1_y_m": ev_p[:, 2, 1], "#1_z_m": ev_p[:, 2, 2]}
+        "first_t_s": ev_t[:, 0], "first_x_m": ev_p[:, 0, 0], "first_y_m": ev_p[:, 0, 1],
+        "first_z_m": ev_p[:, 0, 2], "third_t_s": ev_t[:, 2], "third_x_m": ev_p[:, 2, 0],
+        "third_y_m": ev_p[:, 2, 1], "third_z_m": ev_p[:, 2, 2]}
     assert set(col) == set(expected)
     for name, want in expected.items():
         if name == "impact_angle_deg":  # numpy's arctan2 may be a vector routine: 1 ulp

@@ -97,7 +97,7 @@ def columns_of(group: Group, y0: np.ndarray, res: lowering.BatchFlights
     """Engine columns (without the scene checks) of one group's flights; ``y0`` (N, 3)
     the launch positions.  The numbers come from one compiled pass
     (:func:`ballistica.lowering.batch_columns`: the summary numbers, the end state and
-    each event's first firing), as rows of one array."""
+    each event's first firing)."""
     status = np.clip(res.status, 0, 7)
     names = np.array(group.names, dtype=object)
     last = res.last_terminal
@@ -110,13 +110,8 @@ def columns_of(group: Group, y0: np.ndarray, res: lowering.BatchFlights
         "cd_table_clamped": ((res.domain_flags != 0) & (group.drag is not None)
                              & (not group.table_error)),
     }
-    listed = [e for e, name in enumerate(group.names) if name != APEX_EVENT_NAME]
-    rows, block = lowering.batch_columns(res, y0, group.names.index(APEX_EVENT_NAME), listed)
-    for r, row in enumerate(rows):
-        if row.startswith("#"):
-            k, unit = row[1:].split("_", 1)
-            row = f"{group.names[listed[int(k)]]}_{unit}"
-        cols[row] = block[r]
+    listed = [(e, name) for e, name in enumerate(group.names) if name != APEX_EVENT_NAME]
+    cols.update(lowering.batch_columns(res, y0, group.names.index(APEX_EVENT_NAME), listed))
     return cols
 
 
