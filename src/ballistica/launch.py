@@ -268,7 +268,7 @@ class Launch:
                 raise InputError(f"launch.{name}", val, "a finite value")
         check_speed(float(speed), "launch.speed", speed)
         check_angle(float(angle), "launch.angle", angle)
-        if not (-2 * math.pi <= float(azimuth) <= 2 * math.pi):
+        if not -_TWO_PI <= float(azimuth) <= _TWO_PI:
             raise InputError("launch.azimuth", azimuth, "an azimuth between -2 pi and 2 pi rad")
         return cls(Q_(float(speed), _M_PER_S), Q_(float(angle), _RAD),
                    position=(Q_(float(x0), _M), Q_(float(y0), _M), Q_(float(z0), _M)),

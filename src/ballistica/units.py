@@ -196,16 +196,22 @@ _SI_FACTOR: dict[str, dict[Any, tuple[Any, float]]] = {name: {} for name in DIME
 _SI_FACTOR_SIZE = 256  # units kept per dimension; the oldest goes first when full
 
 
+def _keep(cache: dict, key: Any, value: Any, size: int) -> None:
+    """Store ``value`` under ``key`` in a cache bounded to ``size`` entries (the oldest
+    goes first when it is full)."""
+    if len(cache) >= size:
+        del cache[next(iter(cache))]
+    cache[key] = value
+
+
 def _remember_factor(q: pint.Quantity, dimension: str) -> None:
     """Keep the SI factor of ``q``'s units (which passed every check of ``dimension``)."""
     cache = _SI_FACTOR[dimension]
     if q._units in cache or not q._is_multiplicative:
         return
-    if len(cache) >= _SI_FACTOR_SIZE:
-        del cache[next(iter(cache))]
     factor = Q_(1.0, q._units).m_as(_SI_UNIT[dimension])
     if type(factor) is float:
-        cache[q._units] = (q._REGISTRY, factor)
+        _keep(cache, q._units, (q._REGISTRY, factor), _SI_FACTOR_SIZE)
 
 
 #: dimension -> {string: its SI float}, for the strings that converted (strings are
@@ -221,10 +227,7 @@ _SI_OF_STRING_LENGTH = 256  # longer strings are converted each time, never kept
 def _string_to_si(value: str, dimension: str, field: str) -> float:
     si = _quantity_to_si(value, dimension, field)
     if len(value) <= _SI_OF_STRING_LENGTH:
-        cache = _SI_OF_STRING[dimension]
-        if len(cache) >= _SI_OF_STRING_SIZE:
-            del cache[next(iter(cache))]
-        cache[value] = si
+        _keep(_SI_OF_STRING[dimension], value, si, _SI_OF_STRING_SIZE)
     return si
 
 
