@@ -168,9 +168,11 @@ class DragModel:
             raise InputError("mach", mach, "finite Mach numbers >= 0")
         re, ma = np.broadcast_arrays(re, ma)
         table = self.core_table()
-        tx, ty, td = (table[0], table[1], table[2]) if table is not None else (np.zeros(2),) * 3
+        if table is None:
+            table = np.zeros((3, 2))
+        n = table.shape[1]
         out = np.array([aero.drag_coefficient(self.kind, self.core_scale(), float(r), float(m),
-                                              tx, ty, td)[0] for r, m in zip(re.ravel(), ma.ravel())])
+                                              table, n)[0] for r, m in zip(re.ravel(), ma.ravel())])
         return out.reshape(re.shape)
 
     def describe(self) -> str:
@@ -567,7 +569,7 @@ def ballistic_drag(law: str, bc: float | Sequence[tuple[float, float]], mass: fl
     bands = sorted(((float(b), float(v)) for b, v in bc), key=lambda p: p[1])
     if len(bands) < 2:
         return base.scaled(sd / bands[0][0])
-    tx, ty, td = base.core_table()
+    core = base.core_table()
     edges = [v / BC_STANDARD_SOUND_SPEED for _, v in bands[1:]]
 
     def form_factor(mach: float) -> float:
@@ -578,7 +580,7 @@ def ballistic_drag(law: str, bc: float | Sequence[tuple[float, float]], mass: fl
         return sd / bands[k][0]
 
     def g(mach: float) -> float:
-        return float(aero.pchip_eval(tx, ty, td, mach)[0])
+        return float(aero.pchip_eval(core, core.shape[1], mach)[0])
 
     knots = [m for m in base.x if all(abs(m - e) > 2 * _BAND_HALF_WIDTH for e in edges)]
     for e in edges:

@@ -69,9 +69,11 @@ class LiftModel(_Frozen):
         if not np.all(np.isfinite(s) & (s >= 0.0)):
             raise InputError("spin_factor", spin_factor, "finite spin factors S >= 0")
         table = self.core_table()
-        tx, ty, td = (table[0], table[1], table[2]) if table is not None else (np.zeros(2),) * 3
+        if table is None:
+            table = np.zeros((3, 2))
+        n = table.shape[1]
         return np.array([core_lift.lift_coefficient(self.kind, self.core_scale(), float(v),
-                                                    tx, ty, td)[0] for v in s.ravel()]).reshape(s.shape)
+                                                    table, n)[0] for v in s.ravel()]).reshape(s.shape)
 
     def range_problems(self, spin_factor: tuple[float, float] | None = None,
                        reynolds: tuple[float, float] | None = None) -> list[str]:

@@ -123,6 +123,11 @@ knots = st.integers(min_value=2, max_value=16).flatmap(lambda n: st.tuples(
     st.lists(st.integers(-1000, 1000).map(lambda i: i / 10.0), min_size=n, max_size=n)))
 
 
+def _pchip(x, y, d, u):
+    """aero.pchip_eval on the table (x; y; d) with exactly its columns."""
+    return aero.pchip_eval(np.stack([x, y, d]), len(x), u)
+
+
 def _data(draw_tuple, monotone=False):
     steps, ys = draw_tuple
     x = np.cumsum(np.asarray(steps)) - 5.0
@@ -141,7 +146,7 @@ def test_pchip_equals_scipy(data, fractions):
     scale = max(np.abs(y).max(), 1.0)
     for f in fractions:
         u = min(x[0] + f * (x[-1] - x[0]), x[-1])  # never an ulp past the last knot
-        value, flag = aero.pchip_eval(x, y, d, u)
+        value, flag = _pchip(x, y, d, u)
         assert flag == aero.IN_DOMAIN
         assert value == pytest.approx(float(ref(u)), abs=1e-12 * scale)
 
@@ -151,7 +156,7 @@ def test_pchip_reproduces_knots_exactly(data):
     x, y = _data(data)
     d = _slopes(x, y)
     for xk, yk in zip(x, y):
-        assert aero.pchip_eval(x, y, d, xk) == (yk, aero.IN_DOMAIN)
+        assert _pchip(x, y, d, xk) == (yk, aero.IN_DOMAIN)
 
 
 @pytest.mark.parametrize("monotone", [True, False], ids=["monotone-data", "any-data"])
@@ -165,10 +170,10 @@ def test_pchip_stays_between_neighbouring_knots(monotone, data, fractions):
     for k in range(len(x) - 1):
         lo, hi = min(y[k], y[k + 1]), max(y[k], y[k + 1])
         for f in fractions:
-            value, _ = aero.pchip_eval(x, y, d, x[k] + f * (x[k + 1] - x[k]))
+            value, _ = _pchip(x, y, d, x[k] + f * (x[k + 1] - x[k]))
             assert lo - 1e-12 * scale <= value <= hi + 1e-12 * scale
         if monotone:
-            vals = [aero.pchip_eval(x, y, d, u)[0] for u in np.linspace(x[k], x[k + 1], 9)]
+            vals = [_pchip(x, y, d, u)[0] for u in np.linspace(x[k], x[k + 1], 9)]
             assert np.all(np.diff(vals) >= -1e-12 * scale)
 
 
@@ -176,9 +181,9 @@ def test_pchip_outside_the_domain_holds_the_end_values_and_flags():
     x = np.array([0.0, 1.0, 3.0])
     y = np.array([2.0, 1.0, 5.0])
     d = _slopes(x, y)
-    assert aero.pchip_eval(x, y, d, -1.0) == (2.0, aero.BELOW_DOMAIN)
-    assert aero.pchip_eval(x, y, d, 4.0) == (5.0, aero.ABOVE_DOMAIN)
-    assert aero.pchip_eval(x, y, d, 3.0) == (5.0, aero.IN_DOMAIN)
+    assert _pchip(x, y, d, -1.0) == (2.0, aero.BELOW_DOMAIN)
+    assert _pchip(x, y, d, 4.0) == (5.0, aero.ABOVE_DOMAIN)
+    assert _pchip(x, y, d, 3.0) == (5.0, aero.IN_DOMAIN)
 
 
 @pytest.mark.parametrize("name", ["rough-sphere", "smooth-sphere", "g1", "g7"])
@@ -192,3 +197,18 @@ def test_tables_reproduce_their_points(name):
     # the G1 and G7 anchors of physics-data §0 #9
     if name in ("g1", "g7"):
         assert model.cd(mach=1.0)[0] == {"g1": 0.4805, "g7": 0.3803}[name]
+
+
+@given(knots, st.lists(st.floats(0.0, 1.0), min_size=1, max_size=10))
+def test_pchip_reads_only_the_columns_in_use(data, fractions):
+    """A table padded with more columns (as the problem's table array is, to the widest
+    table) evaluates as its first n columns: the end value is held at the n-th knot."""
+    x, y = _data(data)
+    d = _slopes(x, y)
+    n = len(x)
+    pad = np.stack([np.append(x, x[-1] + np.arange(1.0, 4.0)), np.append(y, [7.0, -3.0, 1e3]),
+                    np.append(d, [1.0, 2.0, 3.0])])
+    for f in fractions:
+        u = min(x[0] + f * (x[-1] - x[0]), x[-1])
+        assert aero.pchip_eval(pad, n, u) == _pchip(x, y, d, u)
+    assert aero.pchip_eval(pad, n, x[-1] + 2.0) == (y[-1], aero.ABOVE_DOMAIN)

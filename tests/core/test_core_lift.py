@@ -56,15 +56,16 @@ def test_lift_coefficient_dispatch_and_table():
     cl_values = np.array([0.0, 0.1, 0.16, 0.23, 0.33])
     slopes = np.empty(5)
     aero.pchip_slopes(s_knots, cl_values, slopes)
+    table = np.stack([s_knots, cl_values, slopes])
     for s, cl in zip(s_knots, cl_values):
-        value, flag = lift.lift_coefficient(lift.LIFT_TABLE, 1.0, s, s_knots, cl_values, slopes)
+        value, flag = lift.lift_coefficient(lift.LIFT_TABLE, 1.0, s, table, 5)
         assert value == cl and flag == aero.IN_DOMAIN
-    value, flag = lift.lift_coefficient(lift.LIFT_TABLE, 2.0, 0.5, s_knots, cl_values, slopes)
+    value, flag = lift.lift_coefficient(lift.LIFT_TABLE, 2.0, 0.5, table, 5)
     assert (value, flag) == (0.66, aero.ABOVE_DOMAIN)
-    z = np.zeros(2)
-    assert lift.lift_coefficient(lift.LIFT_NATHAN, 1.0, 0.2, z, z, z) == (lift.nathan_cl(0.2), 0)
-    assert lift.lift_coefficient(lift.LIFT_STEPANEK, 0.5, 0.2, z, z, z)[0] == 0.5 * lift.stepanek_cl(0.2)
-    assert lift.lift_coefficient(lift.LIFT_NONE, 1.0, 0.2, z, z, z) == (0.0, 0)
+    z = np.zeros((3, 2))
+    assert lift.lift_coefficient(lift.LIFT_NATHAN, 1.0, 0.2, z, 2) == (lift.nathan_cl(0.2), 0)
+    assert lift.lift_coefficient(lift.LIFT_STEPANEK, 0.5, 0.2, z, 2)[0] == 0.5 * lift.stepanek_cl(0.2)
+    assert lift.lift_coefficient(lift.LIFT_NONE, 1.0, 0.2, z, 2) == (0.0, 0)
 
 
 def test_spin_drag_coefficient():

@@ -80,7 +80,7 @@ def compute() -> dict:
         aero.pchip_slopes(kx, ky, d)
         us = np.linspace(kx[0] - 0.5, kx[-1] + 0.5, 41)
         slopes[name] = {"d": d.tolist(),
-                        "values": [list(aero.pchip_eval(kx, ky, d, float(u))) for u in us]}
+                        "values": [list(aero.pchip_eval(np.stack([kx, ky, d]), len(kx), float(u))) for u in us]}
     out["pchip"] = slopes
     out["morrison"] = [aero.morrison_cd(r) for r in (0.1, 1.0, 200.0, 1e4, 1.376e5, 3e5, 1e6)]
     out["isa"] = [[atmosphere.isa_temperature(h, dt), atmosphere.isa_pressure(h),

@@ -121,12 +121,13 @@ def reference(f, s0, t_end, events):
 @pytest.mark.parametrize("name", ["rough-sphere", "smooth-sphere", "g1", "g7"])
 def test_engine_pchip_equals_scipy_on_packaged_tables(name):
     model = bl.drag.table(name)
-    tx, ty, td = model.core_table()
+    table = model.core_table()
+    tx = table[0]
     ref = (PchipInterpolator(np.log(model.x), np.log(model.values)) if model.variable == "reynolds"
            else PchipInterpolator(model.x, model.values))
     rng = np.random.default_rng(11)
     for u in rng.uniform(tx[0], tx[-1], 400):
-        value, flag = aero.pchip_eval(tx, ty, td, u)
+        value, flag = aero.pchip_eval(table, table.shape[1], u)
         assert flag == aero.IN_DOMAIN
         assert value == pytest.approx(float(ref(u)), rel=1e-13, abs=1e-13)
 

@@ -1,11 +1,14 @@
 """The one place numba options live.
 
-Three decorators:
+Four decorators:
 
 * ``jit`` compiles in nopython mode with the on-disk cache on, ``nogil`` so batches
   may run on threads, and numpy's error model (a division by zero gives inf/nan,
   which the integrator reports as a status, instead of raising).  For functions
   that allocate arrays (the driver loops).
+* ``inline`` is ``kernel`` inlined into each caller (numba IR inlining), for a few
+  lines of arithmetic that a hot loop calls per component (no call, and a caller's
+  constant arguments fold into it).
 * ``kernel`` is ``jit`` without numba's reference-counting runtime, for the leaf
   functions of the hot path (right-hand side, drag lookup, one step, dense output,
   event functions) that never allocate.  Each reference-count operation on an array
@@ -22,7 +25,7 @@ from __future__ import annotations
 
 import numba
 
-__all__ = ["jit", "kernel", "view"]
+__all__ = ["jit", "kernel", "inline", "view"]
 
 _OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 
@@ -35,6 +38,12 @@ def jit(function):
 def kernel(function):
     """Compile a leaf ``function`` that never allocates, without reference counting."""
     return numba.njit(_nrt=False, **_OPTIONS)(function)
+
+
+def inline(function):
+    """Compile a small leaf ``function`` to be inlined into each caller, without the
+    runtime (as ``kernel``)."""
+    return numba.njit(_nrt=False, inline="always", **_OPTIONS)(function)
 
 
 def view(function):

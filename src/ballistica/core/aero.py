@@ -114,52 +114,60 @@ def pchip_slopes(x, y, out):
 
 
 @kernel
-def pchip_eval(x, y, d, u):
-    """Evaluate the PCHIP interpolant with knots (x, y) and slopes d at u.
+def pchip_eval(table, n, u):
+    """Evaluate at u the PCHIP interpolant of the first n columns of ``table`` (3, >= n):
+    row 0 the knots x (strictly increasing), row 1 the values y, row 2 the slopes d.
 
-    Returns (value, flag): outside [x[0], x[-1]] the end value is held and flag is
+    Returns (value, flag): outside [x[0], x[n-1]] the end value is held and flag is
     BELOW_DOMAIN or ABOVE_DOMAIN.
+
+    The table is indexed in place, not sliced into rows: measured here, three row
+    slices of the problem's table array cost 55 ns a call of the right-hand side
+    (126 -> 70 ns for the drag-table right-hand side of the tennis serve).
     """
-    n = x.shape[0]
-    if u <= x[0]:
-        return y[0], (BELOW_DOMAIN if u < x[0] else IN_DOMAIN)
-    if u >= x[n - 1]:
-        return y[n - 1], (ABOVE_DOMAIN if u > x[n - 1] else IN_DOMAIN)
+    x0 = table[0, 0]
+    if u <= x0:
+        return table[1, 0], (BELOW_DOMAIN if u < x0 else IN_DOMAIN)
+    xn = table[0, n - 1]
+    if u >= xn:
+        return table[1, n - 1], (ABOVE_DOMAIN if u > xn else IN_DOMAIN)
     lo = 0
     hi = n - 1
     while hi - lo > 1:  # binary search: x[lo] <= u < x[hi]
         mid = (lo + hi) // 2
-        if x[mid] <= u:
+        if table[0, mid] <= u:
             lo = mid
         else:
             hi = mid
-    h = x[hi] - x[lo]
-    t = (u - x[lo]) / h
+    xl = table[0, lo]
+    h = table[0, hi] - xl
+    t = (u - xl) / h
     t2 = t * t
     t3 = t2 * t
     h00 = 2.0 * t3 - 3.0 * t2 + 1.0
     h10 = t3 - 2.0 * t2 + t
     h01 = -2.0 * t3 + 3.0 * t2
     h11 = t3 - t2
-    return h00 * y[lo] + h10 * h * d[lo] + h01 * y[hi] + h11 * h * d[hi], IN_DOMAIN
+    return (h00 * table[1, lo] + h10 * h * table[2, lo] + h01 * table[1, hi]
+            + h11 * h * table[2, hi]), IN_DOMAIN
 
 
 @kernel
-def drag_coefficient(kind, scale, re, mach, tx, ty, td):
+def drag_coefficient(kind, scale, re, mach, table, n):
     """C_D for drag model ``kind`` at Reynolds number ``re`` and Mach number ``mach``.
 
-    For tables, (tx, ty, td) are the knots, values and PCHIP slopes in the model's
-    coordinates (ln Re, ln C_D for DRAG_TABLE_RE; Mach, C_D for DRAG_TABLE_MACH).
-    Returns (cd, domain_flag).
+    For tables, the first n columns of ``table`` (3, >= n) are the knots, values and
+    PCHIP slopes in the model's coordinates (ln Re, ln C_D for DRAG_TABLE_RE; Mach, C_D
+    for DRAG_TABLE_MACH).  Returns (cd, domain_flag).
     """
     if kind == DRAG_CONSTANT:
         return scale, IN_DOMAIN
     if kind == DRAG_MORRISON:
         return scale * morrison_cd(re), IN_DOMAIN
     if kind == DRAG_TABLE_RE:
-        v, flag = pchip_eval(tx, ty, td, math.log(re))
+        v, flag = pchip_eval(table, n, math.log(re))
         return scale * math.exp(v), flag
     if kind == DRAG_TABLE_MACH:
-        v, flag = pchip_eval(tx, ty, td, mach)
+        v, flag = pchip_eval(table, n, mach)
         return scale * v, flag
     return 0.0, IN_DOMAIN

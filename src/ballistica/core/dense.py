@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.polynomial import polynomial as poly
 
-from ._jit import kernel
+from ._jit import inline, kernel
 from .layout import MAX_DEGREE, N_STATE  # noqa: F401 (MAX_DEGREE re-exported)
 
 
@@ -74,23 +74,33 @@ def dense_coefficients(h, K, P, n_rows, degree, q):
                     q[k, j] += K[i, k] * pij
 
 
+@inline
+def dense_component(y0, q, degree, theta, k):
+    """Component k of the dense output: y0[k] + sum_j q[k, j] theta^(j+1) (Horner)."""
+    acc = q[k, degree - 1]
+    for j in range(degree - 2, -1, -1):
+        acc = acc * theta + q[k, j]
+    return y0[k] + acc * theta
+
+
+@inline
+def dense_rate_component(q, degree, h, theta, k):
+    """Component k of d y / d t at theta: (1/h) sum_j (j+1) q[k, j] theta^j."""
+    acc = degree * q[k, degree - 1]
+    for j in range(degree - 2, -1, -1):
+        acc = acc * theta + (j + 1) * q[k, j]
+    return acc / h
+
+
 @kernel
 def dense_state(y0, q, degree, theta, out):
-    """out = y0 + sum_j q[:, j] theta^(j+1) (Horner)."""
-    n = N_STATE
-    for k in range(n):
-        acc = q[k, degree - 1]
-        for j in range(degree - 2, -1, -1):
-            acc = acc * theta + q[k, j]
-        out[k] = y0[k] + acc * theta
+    """out = y0 + sum_j q[:, j] theta^(j+1), every component (:func:`dense_component`)."""
+    for k in range(N_STATE):
+        out[k] = dense_component(y0, q, degree, theta, k)
 
 
 @kernel
 def dense_rate(q, degree, h, theta, out):
-    """out = d y / d t at theta = (1/h) sum_j (j+1) q[:, j] theta^j."""
-    n = N_STATE
-    for k in range(n):
-        acc = degree * q[k, degree - 1]
-        for j in range(degree - 2, -1, -1):
-            acc = acc * theta + (j + 1) * q[k, j]
-        out[k] = acc / h
+    """out = d y / d t at theta, every component (:func:`dense_rate_component`)."""
+    for k in range(N_STATE):
+        out[k] = dense_rate_component(q, degree, h, theta, k)

@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 from ._jit import kernel
-from .dense import dense_rate, dense_state
+from .dense import dense_component, dense_rate, dense_rate_component, dense_state
 from .roots import R_B, ROOT_STATE_SIZE, root_converged, root_propose, root_start, root_update
 
 EV_LINEAR = 0
@@ -128,12 +128,37 @@ def fires_at_start(direction, g0, r0):
 
 @kernel
 def _value_on_step(row, step, theta, tmp):
+    """g at theta on the step's dense output.  A linear event reads only the components
+    it weighs (the same arithmetic as :func:`event_value` on the whole dense state, bit
+    for bit, without the other components); a time event reads none."""
+    kind = int(row[E_KIND])
+    if kind == EV_LINEAR:
+        acc = -row[E_VALUE]
+        for k in range(6):
+            w = row[E_ARGS + k]
+            if w != 0.0:
+                acc += w * dense_component(step.y0, step.q, step.degree, theta, k)
+        return acc
+    if kind == EV_TIME:
+        return step.t0 + theta * step.h - row[E_VALUE]
     dense_state(step.y0, step.q, step.degree, theta, tmp)
     return event_value(row, step.t0 + theta * step.h, tmp)
 
 
 @kernel
 def _rate_on_step(row, step, theta, tmp, dtmp):
+    """dg/dt at theta on the step's dense output (linear events: only the components they
+    weigh, as :func:`_value_on_step`)."""
+    kind = int(row[E_KIND])
+    if kind == EV_LINEAR:
+        acc = 0.0
+        for k in range(6):
+            w = row[E_ARGS + k]
+            if w != 0.0:
+                acc += w * dense_rate_component(step.q, step.degree, step.h, theta, k)
+        return acc
+    if kind == EV_TIME:
+        return 1.0
     dense_state(step.y0, step.q, step.degree, theta, tmp)
     dense_rate(step.q, step.degree, step.h, theta, dtmp)
     return event_rate(row, step.t0 + theta * step.h, tmp, dtmp)
@@ -166,17 +191,24 @@ def locate_zero(row, step, ta, ga, tb, gb, work, use_rate):
         return tb
     lo, g_lo, hi = ta, ga, tb
     x = ta - ga * (tb - ta) / (gb - ga)
+    nonlinear = is_nonlinear(row)
     for _ in range(MAX_ROOT_ITER):
-        dense_state(y0, q, degree, x, tmp)
-        g = event_value(row, t0 + x * h, tmp)
+        if nonlinear:  # the rate reuses the state at x
+            dense_state(y0, q, degree, x, tmp)
+            g = event_value(row, t0 + x * h, tmp)
+        else:
+            g = _value_on_step(row, step, x, tmp)
         if g == 0.0:
             return x
         if (g < 0.0) == (g_lo < 0.0):
             lo, g_lo = x, g
         else:
             hi = x
-        dense_rate(q, degree, h, x, dtmp)
-        slope = event_rate(row, t0 + x * h, tmp, dtmp) * h
+        if nonlinear:
+            dense_rate(q, degree, h, x, dtmp)
+            slope = event_rate(row, t0 + x * h, tmp, dtmp) * h
+        else:
+            slope = _rate_on_step(row, step, x, tmp, dtmp) * h
         x_new = x - g / slope if slope != 0.0 else 0.5 * (lo + hi)
         if not (lo < x_new < hi):
             x_new = 0.5 * (lo + hi)

@@ -123,12 +123,12 @@ def next_knot(prob, which, a0, upward, skip):
     """Index of the first knot of table ``which`` beyond the argument a0 in the direction
     of motion (strictly), not counting knot ``skip``; NO_KNOT if none."""
     m = prob.table_len[which]
-    x = prob.tables[which, 0, :m]
+    x = prob.tables[which]  # indexed in place (row 0: the knots), as aero.pchip_eval
     lo = 0
     hi = m
     while lo < hi:  # lo = the first knot > a0
         mid = (lo + hi) // 2
-        if x[mid] > a0:
+        if x[0, mid] > a0:
             hi = mid
         else:
             lo = mid + 1
@@ -138,7 +138,7 @@ def next_knot(prob, which, a0, upward, skip):
             j += 1
         return j if j < m else NO_KNOT
     j = lo - 1  # the last knot <= a0
-    if j >= 0 and x[j] == a0:
+    if j >= 0 and x[0, j] == a0:
         j -= 1
     if j == skip:
         j -= 1

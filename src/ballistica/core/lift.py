@@ -108,15 +108,16 @@ def stepanek_cd(s):
 
 
 @kernel
-def lift_coefficient(kind, scale, s, tx, ty, td):
-    """C_L of lift model ``kind`` at spin factor s; (tx, ty, td) the PCHIP table
-    (S, C_L, slopes) for LIFT_TABLE.  Returns (C_L, domain flag)."""
+def lift_coefficient(kind, scale, s, table, n):
+    """C_L of lift model ``kind`` at spin factor s; the first n columns of ``table``
+    (3, >= n) the PCHIP table (S, C_L, slopes) for LIFT_TABLE.  Returns (C_L, domain
+    flag)."""
     if kind == LIFT_NATHAN:
         return scale * nathan_cl(s), IN_DOMAIN
     if kind == LIFT_STEPANEK:
         return scale * stepanek_cl(s), IN_DOMAIN
     if kind == LIFT_TABLE:
-        v, flag = pchip_eval(tx, ty, td, s)
+        v, flag = pchip_eval(table, n, s)
         return scale * v, flag
     return 0.0, IN_DOMAIN
 

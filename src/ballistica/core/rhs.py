@@ -47,16 +47,16 @@ def new_params() -> np.ndarray:
 
 @kernel
 def drag_table(prob):
-    """(knots, values, slopes) of the problem's drag table."""
-    m = prob.table_len[T_DRAG]
-    return prob.tables[T_DRAG, 0, :m], prob.tables[T_DRAG, 1, :m], prob.tables[T_DRAG, 2, :m]
+    """(table, n): the problem's drag table (rows knots, values, slopes) and its columns
+    in use."""
+    return prob.tables[T_DRAG], prob.table_len[T_DRAG]
 
 
 @kernel
 def lift_table(prob):
-    """(knots S, values C_L, slopes) of the problem's lift table."""
-    m = prob.table_len[T_LIFT]
-    return prob.tables[T_LIFT, 0, :m], prob.tables[T_LIFT, 1, :m], prob.tables[T_LIFT, 2, :m]
+    """(table, n): the problem's lift table (rows knots S, values C_L, slopes) and its
+    columns in use."""
+    return prob.tables[T_LIFT], prob.table_len[T_LIFT]
 
 
 @kernel
@@ -94,8 +94,8 @@ def aero_state(prob, s):
     kind = int(p[P_DRAG_KIND])
     if kind == aero.DRAG_NONE or speed == 0.0:
         return speed, re, mach, 0.0, aero.IN_DOMAIN
-    tx, ty, td = drag_table(prob)
-    cd, flag = aero.drag_coefficient(kind, p[P_DRAG_SCALE], re, mach, tx, ty, td)
+    table, n = drag_table(prob)
+    cd, flag = aero.drag_coefficient(kind, p[P_DRAG_SCALE], re, mach, table, n)
     spin_drag = int(p[P_SPIN_DRAG_KIND])
     if spin_drag != lift.SPIN_CD_NONE:
         w = spin_rate(s)
@@ -118,8 +118,8 @@ def spin_state(prob, s):
     kind = int(p[P_LIFT_KIND])
     if kind == lift.LIFT_NONE:
         return w, sf, 0.0
-    tx, ty, td = lift_table(prob)
-    cl, _ = lift.lift_coefficient(kind, p[P_LIFT_SCALE], sf, tx, ty, td)
+    table, n = lift_table(prob)
+    cl, _ = lift.lift_coefficient(kind, p[P_LIFT_SCALE], sf, table, n)
     return w, sf, cl
 
 
@@ -161,9 +161,9 @@ def rhs(t, s, prob, out):
                     cd = p[P_DRAG_SCALE]
                 else:
                     re = density * speed * p[P_DIAMETER] / viscosity
-                    tx, ty, td = drag_table(prob)
+                    table, n = drag_table(prob)
                     cd, flag = aero.drag_coefficient(kind, p[P_DRAG_SCALE], re, speed / sound,
-                                                     tx, ty, td)
+                                                     table, n)
                 if spin_drag != lift.SPIN_CD_NONE and w > 0.0:
                     cd = lift.spin_drag_coefficient(spin_drag, p[P_SPIN_DRAG_COEF], cd,
                                                     0.5 * p[P_DIAMETER] * w / speed, w)
@@ -172,9 +172,9 @@ def rhs(t, s, prob, out):
                 ay -= k * vy
                 az -= k * vz
             if lift_kind != lift.LIFT_NONE and w > 0.0:
-                tx, ty, td = lift_table(prob)
+                table, n = lift_table(prob)
                 cl, _ = lift.lift_coefficient(lift_kind, p[P_LIFT_SCALE],
-                                              0.5 * p[P_DIAMETER] * w / speed, tx, ty, td)
+                                              0.5 * p[P_DIAMETER] * w / speed, table, n)
                 lx, ly, lz = lift.magnus_acceleration(density, p[P_AREA], p[P_MASS], cl,
                                                       s[S_SPIN], s[S_SPIN + 1], s[S_SPIN + 2],
                                                       vx, vy, vz)

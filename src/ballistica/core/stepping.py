@@ -147,6 +147,16 @@ def error_norm(y, y_new, h, K, E5, E3, n_rows, error_kind, rtol, atol):
     if error_kind == ERROR_NONE:
         return 0.0
     sum5 = 0.0
+    if error_kind == ERROR_RMS:  # one estimate (the second is DOP853's)
+        for k in range(n):
+            scale = atol + rtol * max(abs(y[k]), abs(y_new[k]))
+            e5 = 0.0
+            for j in range(n_rows):
+                if E5[j] != 0.0:
+                    e5 += E5[j] * K[j, k]
+            e5 /= scale
+            sum5 += e5 * e5
+        return abs(h) * math.sqrt(sum5 / n)
     sum3 = 0.0
     for k in range(n):
         scale = atol + rtol * max(abs(y[k]), abs(y_new[k]))
@@ -161,8 +171,6 @@ def error_norm(y, y_new, h, K, E5, E3, n_rows, error_kind, rtol, atol):
         e3 /= scale
         sum5 += e5 * e5
         sum3 += e3 * e3
-    if error_kind == ERROR_RMS:
-        return abs(h) * math.sqrt(sum5 / n)
     if sum5 == 0.0 and sum3 == 0.0:
         return 0.0
     return abs(h) * sum5 / math.sqrt((sum5 + 0.01 * sum3) * n)
