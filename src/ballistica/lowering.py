@@ -234,19 +234,28 @@ def event_rows(events: tuple[Event, ...]) -> np.ndarray:
     return rows
 
 
+# The arrays handed to the compiled core on every call (the packed problems of
+# flight_problem, batch_problem and batch_path_problem, and the start arrays of
+# initial_state) stay writable although they are cached and shared: numba's dispatcher
+# types a read-only array on its slow path (a fingerprint instead of its table of array
+# types; measured 0.2 us a read-only argument here, three per flight).  Nothing writes
+# into them: a search flies its own arrays (aim_problem) and a batch copies the static
+# array before it writes a flight's parameter row; tests/flight/test_flight_caches.py
+# flies through every path and checks that they are unchanged.
+
+
 # --- the launch --------------------------------------------------------------------------------
 @lru_cache(maxsize=1024)
 def initial_state(launch: Launch) -> np.ndarray:
     """The start array [t0 | state] of ``launch``: position [m], velocity [m/s] and the
-    angular velocity [rad/s] (zeros without spin) (cached, read-only)."""
+    angular velocity [rad/s] (zeros without spin) (cached; shared and never written, see
+    the comment above)."""
     s = launch.to_si()
     y0 = lay.new_state()
     y0[lay.S_POSITION: lay.S_POSITION + 3] = s.position()
     y0[lay.S_VELOCITY: lay.S_VELOCITY + 3] = s.velocity()
     y0[lay.S_SPIN: lay.S_SPIN + 3] = launch.spin_vector()
-    start = lay.start_array(0.0, y0)
-    start.setflags(write=False)
-    return start
+    return lay.start_array(0.0, y0)
 
 
 def start_rows(launches: Sequence[Launch]) -> np.ndarray:
@@ -348,8 +357,6 @@ def flight_problem(force: ForceModel, events: tuple[Event, ...], method: str, rt
                                      tables=force.tables, table_len=force.table_len,
                                      max_steps=max_steps, capacity=SAMPLE_CAPACITY,
                                      event_capacity=_EVENT_CAPACITY)
-    static.setflags(write=False)
-    index.setflags(write=False)
     return FlightProblem(static, index, method)
 
 
@@ -372,8 +379,6 @@ def batch_problem(force: ForceModel, events: tuple[Event, ...], method: str, rto
                                      tables=force.tables, table_len=force.table_len,
                                      max_steps=max_steps, capacity=2,
                                      event_capacity=BATCH_EVENT_CAPACITY)
-    static.setflags(write=False)
-    index.setflags(write=False)
     return FlightProblem(static, index, method)
 
 
@@ -397,8 +402,6 @@ def batch_path_problem(force: ForceModel, events: tuple[Event, ...], method: str
                                      tables=force.tables, table_len=force.table_len,
                                      max_steps=max_steps, capacity=2,
                                      event_capacity=BATCH_EVENT_CAPACITY + points)
-    static.setflags(write=False)
-    index.setflags(write=False)
     return FlightProblem(static, index, method), len(events)
 
 
