@@ -121,9 +121,9 @@ def pchip_eval(table, n, u):
     Returns (value, flag): outside [x[0], x[n-1]] the end value is held and flag is
     BELOW_DOMAIN or ABOVE_DOMAIN.
 
-    The table is indexed in place, not sliced into rows: measured here, three row
-    slices of the problem's table array cost 55 ns a call of the right-hand side
-    (126 -> 70 ns for the drag-table right-hand side of the tennis serve).
+    The table is indexed in place, not sliced into three rows per call (measured A/B
+    in separate processes: the drag-table right-hand side of the tennis serve 138 ->
+    125 ns on a slow machine; see the README's benchmark section).
     """
     x0 = table[0, 0]
     if u <= x0:

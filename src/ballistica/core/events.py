@@ -130,7 +130,8 @@ def fires_at_start(direction, g0, r0):
 def _value_on_step(row, step, theta, tmp):
     """g at theta on the step's dense output.  A linear event reads only the components
     it weighs (the same arithmetic as :func:`event_value` on the whole dense state, bit
-    for bit, without the other components); a time event reads none."""
+    for bit, without the other components); a time event reads none; any other event
+    leaves the dense state at theta in ``tmp``."""
     kind = int(row[E_KIND])
     if kind == EV_LINEAR:
         acc = -row[E_VALUE]
@@ -175,7 +176,7 @@ def locate_zero(row, step, ta, ga, tb, gb, work, use_rate):
     bisection instead; ~3 iterations where Brent's method takes ~10.  Roots of dg/dt
     (extrema) use Brent's method."""
     tmp, dtmp, st = work.tmp, work.dtmp, work.root_state
-    y0, q, degree, t0, h = step.y0, step.q, step.degree, step.t0, step.h
+    q, degree, t0, h = step.q, step.degree, step.t0, step.h
     tol = TIME_TOL / abs(h)
     if use_rate:
         root_start(st, ta, ga, tb, gb, tol)
@@ -193,18 +194,14 @@ def locate_zero(row, step, ta, ga, tb, gb, work, use_rate):
     x = ta - ga * (tb - ta) / (gb - ga)
     nonlinear = is_nonlinear(row)
     for _ in range(MAX_ROOT_ITER):
-        if nonlinear:  # the rate reuses the state at x
-            dense_state(y0, q, degree, x, tmp)
-            g = event_value(row, t0 + x * h, tmp)
-        else:
-            g = _value_on_step(row, step, x, tmp)
+        g = _value_on_step(row, step, x, tmp)  # (a nonlinear event: the state at x in tmp)
         if g == 0.0:
             return x
         if (g < 0.0) == (g_lo < 0.0):
             lo, g_lo = x, g
         else:
             hi = x
-        if nonlinear:
+        if nonlinear:  # the rate reuses the state at x
             dense_rate(q, degree, h, x, dtmp)
             slope = event_rate(row, t0 + x * h, tmp, dtmp) * h
         else:
