@@ -29,6 +29,7 @@ from .environment import STANDARD_GRAVITY, Environment, environment_from
 from .launch import Launch, check_speed
 from .limits import check_gravity
 from .display import result_html
+from .values import frozen_value
 from .units import Q_, QuantityLike, to_si
 
 __all__ = [
@@ -88,7 +89,7 @@ class ApexPoint:
                 "x_m": self.x.m_as("m")}
 
 
-@dataclass(frozen=True, slots=True, repr=False)
+@frozen_value
 class AimSolution:
     """One launch angle that sends the projectile through a target point.
 

@@ -184,10 +184,20 @@ def _verify(x, vary, fixed, static, index, scratch, iout):
     if not math.isnan(exact[0]):
         scratch[_MISS] = exact[0]
         return exact[1], 0
+    return _verify_levels(x, scratch[_MISS], 0.0, math.inf, vary, fixed, static, index,
+                          scratch, iout)
+
+
+@jit
+def _verify_levels(x, m_prev, bound, limit, vary, fixed, static, index, scratch, iout):
+    """The re-flights of :func:`_verify` at ``x``, starting from a miss ``m_prev`` at the
+    search's tolerances known to within ``bound`` (0 when it was flown at ``x``): the
+    first re-flight's error estimate is |m - m_prev| + bound.  Returns (error estimate,
+    flights flown), or (NaN, 1) when the first re-flight's miss exceeds ``limit`` (the
+    caller then takes another answer; the result slots hold that re-flight)."""
     ctl = lay.controls_view(static, index).ctl
     rtol0, atol0, first0 = ctl[lay.C_RTOL], ctl[lay.C_ATOL], ctl[lay.C_FIRST_STEP]
     saved = np.empty(lay.N_RESULT)
-    m_prev = scratch[_MISS]
     d_prev = math.nan
     err = math.inf
     rtol, atol = rtol0, atol0
@@ -212,9 +222,12 @@ def _verify(x, vary, fixed, static, index, scratch, iout):
             break
         flown += 1
         m = scratch[_MISS]
+        if level == 0 and abs(m) > limit:
+            err = math.nan
+            break
         d = abs(m - m_prev)
         if level == 0:
-            err = d
+            err = d + bound
         else:
             rho = d / d_prev if d_prev > 0.0 else (0.0 if d == 0.0 else math.inf)
             err = d * rho / (1.0 - rho) if rho < 0.5 else 10.0 * d
@@ -227,10 +240,37 @@ def _verify(x, vary, fixed, static, index, scratch, iout):
     return err, flown
 
 
+@jit
+def _verify_step(c, bound, speed, static, index, scratch, iout):
+    """The flat search's last model step ``c`` flown as the answer's verification: the
+    model fitted to the search's flights puts the miss at c at 0, to within ``bound``,
+    so :func:`_verify_levels` starts from m_prev = 0 with that bound (the argument of
+    :func:`_verify` holds: the model's zero stands in for the search flight at c that
+    is never flown).  Returns the error estimate, or NaN where c is not the answer: its
+    first re-flight misses by more than ftol (the step went astray), it failed or no
+    budget was left for it, or the problem is a vacuum (whose closed-form miss needs the
+    search flight at the answer).  Then the result slots hold the search's flight at
+    the answer before c again."""
+    saved = np.empty(lay.N_RESULT)
+    for i in range(lay.N_RESULT):
+        saved[i] = scratch[lay.A_RESULT + i]
+    err, flown = math.nan, 0
+    if math.isnan(_vacuum_miss(c, inv.VARY_ANGLE, speed, static, scratch)[0]):
+        err, flown = _verify_levels(c, 0.0, bound, scratch[_FTOL], inv.VARY_ANGLE, speed,
+                                    static, index, scratch, iout)
+    if flown == 0 or math.isnan(err):
+        for i in range(lay.N_RESULT):
+            scratch[lay.A_RESULT + i] = saved[i]
+        return math.nan
+    return err
+
+
 # --- the flat branch: drop-model steps from a drag-corrected start -----------------------------
 FINE_FRACTION = 1e-4  #: the flat search aims at a miss this fraction of ftol ...
 NOISE_FRACTION = 0.01  #: ... or this fraction of rtol times the distance (the flights' noise)
 STALL = 0.1  #: a model step that leaves more than this of the miss has met the flights' noise
+FIRST_RTOL = 1e-7  #: the first flight of a flat search with drag flies no tighter ...
+FIRST_TRUST = 10.0  #: ... unless its miss is within this times FIRST_RTOL times the distance
 
 
 @jit
@@ -328,63 +368,90 @@ def _flat_start(guess, speed, static, index, scratch):
 
 
 @jit
+def _first_flight(a, loose, distance, speed, static, index, scratch, iout):
+    """The flat search's first flight, at ``a``: with ``loose`` at rtol FIRST_RTOL (atol
+    scaled alike), unless its miss then comes out within FIRST_TRUST times that rtol
+    times the distance (where its error could matter), when it is flown again at the
+    search's tolerances.  Its miss only sets the drop model's first step: the next angle
+    moves by ~miss / (dm/dtheta), so an error e of that miss becomes a miss ~e of the
+    next flight, far inside its miss of ~miss^2 / X; the step after that (the two-flight
+    model) moves the angle by ~e / X times the ratio of its step to the first (~1e-4
+    on the benchmark's shot).  Measured there: rtol 1e-7 flies 3 steps where 1e-10
+    flies 6, and moves the answer by 4e-14 rad (1e-6: also 3 steps, but 2e-12 rad).
+    The next flight starts from a fresh first step.  Returns the flight's status."""
+    ctl = lay.controls_view(static, index).ctl
+    rtol, atol = ctl[lay.C_RTOL], ctl[lay.C_ATOL]
+    if loose:
+        ctl[lay.C_RTOL] = FIRST_RTOL
+        ctl[lay.C_ATOL] = atol * (FIRST_RTOL / rtol)
+    code = inv.miss_at(a, inv.VARY_ANGLE, speed, static, index, scratch, iout)
+    if loose:
+        ctl[lay.C_RTOL] = rtol
+        ctl[lay.C_ATOL] = atol
+        ctl[lay.C_FIRST_STEP] = 0.0
+        if code == cs.EVENT and abs(scratch[_MISS]) <= FIRST_TRUST * FIRST_RTOL * distance:
+            code = inv.miss_at(a, inv.VARY_ANGLE, speed, static, index, scratch, iout)
+    return code
+
+
+@jit
 def _flat_root(guess, slope, speed, static, index, scratch, iout):
     """The root on the rising branch of m, searched from ``guess`` (the vacuum flat
     angle) with ``slope`` the vacuum dm/dtheta there (> 0).
 
     The first flight is at :func:`_flat_start` (the flat-fire angle with drag, the
-    vacuum angle without); each next angle is the root of the drop model fitted to
-    the latest flight (:func:`_drop_root`), then to the latest two
-    (:func:`_drop_root2`), or a secant step where the model has no root.  The branch is
-    proven either by a bracket with the negative miss below and the positive above, or
-    by a positive secant slope over the last two angles no more than SECANT_PROOF apart
-    (so it measures dm/dtheta at the root); a model step out of the bracket hands over
-    to Brent's method.  As soon as m stops rising along the way the search gives up
-    (INV_NO_BRACKET) and the caller falls back to a global scan: it never returns a
-    root of the other branch.
+    vacuum angle without), with drag at a looser rtol (:func:`_first_flight`); each
+    next angle is the root of the drop model fitted to the latest flight
+    (:func:`_drop_root`), then to the latest two (:func:`_drop_root2`), or a secant step
+    where the model has no root.  The branch is proven either by a bracket with the
+    negative miss below and the positive above, or by a positive secant slope over the
+    last two angles no more than SECANT_PROOF apart (so it measures dm/dtheta at the
+    root); a model step out of the bracket hands over to Brent's method.  As soon as m
+    stops rising along the way the search gives up (INV_NO_BRACKET) and the caller falls
+    back to a global scan: it never returns a root of the other branch.
 
-    It returns a proven angle with |m| <= ftol that is as good as the flights tell:
-    |m| <= max(FINE_FRACTION ftol, NOISE_FRACTION rtol X), or the last step left more
-    than STALL of the miss (it met the flights' noise); else it takes one more step,
-    at most, and returns that flight if it stays within ftol at the same root.  (The
-    start alone is kept when it hits within ftol and is the vacuum angle, or within that
-    fine miss.)  The step that gets inside ftol usually overshoots it by orders of
-    magnitude, so the finer miss costs no flight more than stopping at ftol would.
+    Returns (status, angle, step, bound): a proven angle with |m| <= ftol, and where it
+    is not as good as the flights tell (|m| > max(FINE_FRACTION ftol, NOISE_FRACTION
+    rtol X), and the last step gained more than 1 - STALL of the miss, so it has not
+    met the flights' noise) one more model step, within SECANT_PROOF of it and inside
+    the bracket, with a bound on the model's miss there, |m| min(1, |m / m_previous|)
+    (the steps converge superlinearly: each leaves a miss ~ the product of the last
+    two).  The caller flies that step as the answer's verification
+    (:func:`_verify_step`) and keeps the angle when the step goes astray.  The step
+    that gets inside ftol usually overshoots it by orders of magnitude, so the finer
+    miss costs no flight more than stopping at ftol would.  step = NaN (bound 0) where
+    there is none.  (The start alone is kept when it hits within ftol and is the
+    vacuum angle, or within that fine miss.)
     """
     ftol, max_evals = scratch[_FTOL], scratch[_MAX_EVALS]
     aim = lay.aim_view(scratch)
     distance = aim.target[lay.T_DISTANCE]
     lift = aim.launch[lay.L_Y0] - aim.target[lay.T_HEIGHT]
-    fine = max(FINE_FRACTION * ftol,
-               NOISE_FRACTION * lay.controls_view(static, index).ctl[lay.C_RTOL] * distance)
+    ctl = lay.controls_view(static, index).ctl
+    fine = max(FINE_FRACTION * ftol, NOISE_FRACTION * ctl[lay.C_RTOL] * distance)
     limit = inv.ANGLE_LIMIT
     a = min(max(_flat_start(guess, speed, static, index, scratch), -limit), limit)
-    code = inv.miss_at(a, inv.VARY_ANGLE, speed, static, index, scratch, iout)
+    loose = a != guess and ctl[lay.C_RTOL] < FIRST_RTOL \
+        and lay.method_view(static, index).error_kind != 0
+    code = _first_flight(a, loose, distance, speed, static, index, scratch, iout)
     if code != cs.EVENT:
-        return inv.INV_FLIGHT_FAILED, a
+        return inv.INV_FLIGHT_FAILED, a, math.nan, 0.0
     fa = scratch[_MISS]
     if abs(fa) <= ftol and (a == guess or abs(fa) <= fine):
-        return inv.INV_OK, a
+        return inv.INV_OK, a, math.nan, 0.0
     ta, ga = _drop_of(lift, distance, a, fa)
     t_next = _drop_root(lift, distance, ga)
     b = _angle_at(a, ta, t_next) if math.isfinite(t_next) else a - fa / slope
     bracket = False
     lo, flo, hi, fhi = a, fa, a, fa
-    refining = False  # a is a proven answer within ftol; b is one step for a finer miss
     for _ in range(40):
         b = min(max(b, -limit), limit)
         if b == a or scratch[_EVALS] >= max_evals:
-            return (inv.INV_OK if refining else inv.INV_NO_BRACKET), a
+            return inv.INV_NO_BRACKET, a, math.nan, 0.0
         code = inv.miss_at(b, inv.VARY_ANGLE, speed, static, index, scratch, iout)
         if code != cs.EVENT:
-            return inv.INV_FLIGHT_FAILED, b
+            return inv.INV_FLIGHT_FAILED, b, math.nan, 0.0
         fb = scratch[_MISS]
-        if refining:
-            if abs(fb) <= ftol and abs(b - a) <= SECANT_PROOF:
-                # at a's proven root; in the flights' noise b is as good (and no sign of a
-                # secant this short tells anything there)
-                return inv.INV_OK, b
-            refining = False  # the step went astray: search on
         if bracket:  # b lies inside the bracket: it replaces the end of its sign
             if fb < 0.0:
                 lo, flo = b, fb
@@ -393,26 +460,31 @@ def _flat_root(guess, slope, speed, static, index, scratch, iout):
         elif (fa < 0.0) != (fb < 0.0) or fb == 0.0:
             lo, flo, hi, fhi = (a, fa, b, fb) if a < b else (b, fb, a, fa)
             if not (flo <= 0.0 <= fhi):  # a falling crossing: the other branch
-                return inv.INV_NO_BRACKET, b
+                return inv.INV_NO_BRACKET, b, math.nan, 0.0
             bracket = True
         secant = (fb - fa) / (b - a)
         if not secant > 0.0:  # m does not rise here: not (or no longer) the flat branch
-            return inv.INV_NO_BRACKET, b
+            return inv.INV_NO_BRACKET, b, math.nan, 0.0
+        refine = False  # b is a proven answer within ftol; the next step is for a finer miss
         if abs(fb) <= ftol and (bracket or abs(b - a) <= SECANT_PROOF):
             if abs(fb) <= fine or abs(fb) > STALL * abs(fa):
-                return inv.INV_OK, b
-            refining = True  # one more step, at most
+                return inv.INV_OK, b, math.nan, 0.0
+            refine = True
         tb, gb = _drop_of(lift, distance, b, fb)
         t_next = _drop_root2(lift, distance, ta, ga, tb, gb)
         nxt = _angle_at(b, tb, t_next) if math.isfinite(t_next) else b - fb / secant
+        if refine:
+            c = min(max(nxt, -limit), limit)
+            if (bracket and not lo < c < hi) or c == b or not abs(c - b) <= SECANT_PROOF:
+                return inv.INV_OK, b, math.nan, 0.0
+            return inv.INV_OK, b, c, abs(fb) * min(1.0, abs(fb) / abs(fa))
         if bracket and not lo < nxt < hi:
-            if refining:
-                return inv.INV_OK, b
-            return _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
-                                   scratch, iout)
+            code, x = _bracketed_root(lo, flo, hi, fhi, inv.VARY_ANGLE, speed, static, index,
+                                      scratch, iout)
+            return code, x, math.nan, 0.0
         a, fa, ta, ga = b, fb, tb, gb
         b = nxt
-    return inv.INV_NO_BRACKET, b
+    return inv.INV_NO_BRACKET, b, math.nan, 0.0
 
 
 @jit
@@ -441,7 +513,10 @@ def _flat_solution(speed, tolerance, static, index, scratch, iout):
     """The flat answer in one compiled call: the start (:func:`_vacuum_start`), the search
     (:func:`_flat_root`), the check that it closed on a root and not on a jump of the
     miss (as ``AimProblem._closed_on_a_jump``) and the answer's verification
-    (:func:`_verify`).  Returns (status, angle, error estimate of the miss): status
+    (:func:`_verify_step` when the search left a last model step, which is then the
+    answer unless it goes astray; else :func:`_verify`).  On the benchmark's shot that
+    is three flights: the first at FIRST_RTOL, one at rtol, and the verification of the
+    step from them at rtol / 100.  Returns (status, angle, error estimate of the miss): status
     INV_OK (the result slots hold the verification's flight), _NO_START or
     INV_NO_BRACKET (the caller scans all angles instead), or the search's failure."""
     aim = lay.aim_view(scratch)
@@ -451,11 +526,15 @@ def _flat_solution(speed, tolerance, static, index, scratch, iout):
     if math.isnan(guess):
         return _NO_START, math.nan, math.nan
     scratch[_XTOL] = xtol
-    code, angle = _flat_root(guess, slope, speed, static, index, scratch, iout)
+    code, angle, step, bound = _flat_root(guess, slope, speed, static, index, scratch, iout)
     if code != inv.INV_OK:
         return code, angle, math.nan
     if abs(scratch[_MISS]) > max(100.0 * tolerance, _JUMP_MISS):
         return inv.INV_NO_BRACKET, angle, math.nan
+    if not math.isnan(step):
+        err = _verify_step(step, bound, speed, static, index, scratch, iout)
+        if not math.isnan(err):
+            return inv.INV_OK, step, err
     return inv.INV_OK, angle, _verify(angle, inv.VARY_ANGLE, speed, static, index, scratch,
                                       iout)[0]
 

@@ -40,13 +40,15 @@ def scipy_angle() -> float:
     return scipy_flat_angle(MASS, CD, D, RHO, G, 30.0, 2.5, 20.0, 1.0)
 
 
-def test_benchmark_shot_with_defaults_is_within_1e_9_deg_in_four_flights(scipy_angle):
-    """Defaults (tolerance 1 um, rtol 1e-10): three search flights and one verification
-    flight, and the angle within 1e-9 deg of scipy's (the tolerance alone would allow
-    ~3e-6 deg: the model steps end far inside it)."""
+def test_benchmark_shot_with_defaults_is_within_1e_9_deg_in_three_flights(scipy_angle):
+    """Defaults (tolerance 1 um, rtol 1e-10): the flat-fire start at rtol 1e-7, the drop
+    model's step from it at rtol 1e-10, and the model's next step flown once, at
+    rtol 1e-12, as the answer and its verification; the angle within 1e-9 deg of
+    scipy's (the tolerance alone would allow ~3e-6 deg: the model steps end far
+    inside it)."""
     problem = solve.AimProblem(SHOT["target"], SHOT["speed"], BALL, AIR, height="2.5 m")
     (flat,) = problem.angles(branch="flat")
-    assert problem.flights == 4
+    assert problem.flights == 3
     assert abs(math.degrees(flat.as_si_dict()["angle_rad"] - scipy_angle)) <= 1e-9
     assert flat.meets_tolerance and flat.miss.m_as("m") <= 1e-10
 
@@ -224,3 +226,74 @@ def test_batched_flat_angles_take_the_single_solves_flights_and_bits():
         assert got["angle_rad"][i] == flat.as_si_dict()["angle_rad"]
         assert got["miss_error_m"][i] == flat.as_si_dict()["miss_error_m"]
         assert got["flights"][i] == problem.flights
+
+
+# --- the loose first flight and the last model step flown as the verification -----------------
+
+def _benchmark_workspace(**options):
+    problem = solve.AimProblem(SHOT["target"], SHOT["speed"], BALL, AIR, height="2.5 m",
+                               **options)
+    return problem, problem._kernel(problem._floor())
+
+
+def _miss_of_one_flight(theta, **options):
+    """The miss of one flight at ``theta`` of a fresh search with ``options`` (equal
+    options share one workspace: read its slots before calling this)."""
+    _, k = _benchmark_workspace(**options)
+    k.miss(theta, 0, 30.0)
+    return float(k.result[0])
+
+
+def test_first_flight_flies_at_the_loose_rtol_and_restores_the_search_tolerances(scipy_angle):
+    """At the flat-fire start (miss ~1.7 mm) the first flight is the one flight a search
+    at rtol = atol = FIRST_RTOL flies there, bit for bit; afterwards rtol, atol are the
+    search's again and the next flight estimates its first step afresh."""
+    from ballistica.core import layout as lay
+    problem, k = _benchmark_workspace()
+    static, index, scratch, iout = k.arrays
+    start = search._flat_start(kin.angles_through(20.0, -1.5, 30.0, G)[0], 30.0, static, index,
+                               scratch)
+    code = search._first_flight(start, True, 20.0, 30.0, static, index, scratch, iout)
+    assert code == search.cs.EVENT
+    assert k.evaluations == 1
+    miss = float(k.result[lay.R_MISS])
+    ctl = lay.static_controls(static)
+    assert (ctl[lay.C_RTOL], ctl[lay.C_ATOL], ctl[lay.C_FIRST_STEP]) == (1e-10, 1e-10, 0.0)
+    assert abs(miss) > search.FIRST_TRUST * search.FIRST_RTOL * 20.0
+    assert miss == _miss_of_one_flight(start, rtol=search.FIRST_RTOL, atol=search.FIRST_RTOL)
+    assert miss != _miss_of_one_flight(start)  # (the default rtol's flight differs)
+
+
+def test_first_flight_close_to_the_root_is_flown_again_at_the_search_tolerances(scipy_angle):
+    """Within FIRST_TRUST rtol X of the root the loose flight's error could matter: it
+    is flown again at the search's rtol (two flights; the miss is that flight's)."""
+    from ballistica.core import layout as lay
+    _, k = _benchmark_workspace()
+    static, index, scratch, iout = k.arrays
+    search._first_flight(scipy_angle, True, 20.0, 30.0, static, index, scratch, iout)
+    assert k.evaluations == 2
+    assert float(k.result[lay.R_MISS]) == _miss_of_one_flight(scipy_angle)
+
+
+def test_a_last_step_that_goes_astray_leaves_the_proven_answer_in_the_result():
+    """_verify_step: a step whose verification flight misses by more than ftol is not
+    the answer (NaN): the result slots hold the search's flight before it again, and
+    the flat answer falls back to verifying that one."""
+    from ballistica.core import layout as lay
+    problem, k = _benchmark_workspace()
+    static, index, scratch, iout = k.arrays
+    k.reset(0.5e-6, 400.0, 1e6)
+    theta = problem.angles(branch="flat")[0].as_si_dict()["angle_rad"]
+    k.reset(0.5e-6, 400.0, 1e6)
+    k.miss(theta, 0, 30.0)
+    before = k.result.copy()
+    err = search._verify_step(theta + 1e-3, 0.0, 30.0, static, index, scratch, iout)
+    assert math.isnan(err)
+    assert k.evaluations == 2  # the step's flight was flown (and missed by ~2 cm)
+    assert np.array_equal(k.result, before)
+    # a good step is kept: its miss is the tight flight's, its error that miss plus the bound
+    k.reset(0.5e-6, 400.0, 1e6)
+    k.miss(theta, 0, 30.0)
+    err = search._verify_step(theta, 1e-12, 30.0, static, index, scratch, iout)
+    assert err == abs(float(k.result[lay.R_MISS])) + 1e-12
+    assert float(k.result[lay.R_MISS]) == _miss_of_one_flight(theta, rtol=1e-12, atol=1e-12)
