@@ -370,7 +370,7 @@ def _flat_start(guess, speed, static, index, scratch):
 @jit
 def _first_flight(a, loose, distance, speed, static, index, scratch, iout):
     """The flat search's first flight, at ``a``: with ``loose`` at rtol FIRST_RTOL (atol
-    scaled alike), unless its miss then comes out within FIRST_TRUST times that rtol
+    scaled alike, up to FIRST_RTOL or the search's own atol), unless its miss then comes out within FIRST_TRUST times that rtol
     times the distance (where its error could matter), when it is flown again at the
     search's tolerances.  Its miss only sets the drop model's first step: the next angle
     moves by ~miss / (dm/dtheta), so an error e of that miss becomes a miss ~e of the
@@ -383,7 +383,8 @@ def _first_flight(a, loose, distance, speed, static, index, scratch, iout):
     rtol, atol = ctl[lay.C_RTOL], ctl[lay.C_ATOL]
     if loose:
         ctl[lay.C_RTOL] = FIRST_RTOL
-        ctl[lay.C_ATOL] = atol * (FIRST_RTOL / rtol)
+        # atol in proportion, but never looser than FIRST_RTOL unless the search's is
+        ctl[lay.C_ATOL] = max(atol, min(atol * (FIRST_RTOL / rtol), FIRST_RTOL))
     code = inv.miss_at(a, inv.VARY_ANGLE, speed, static, index, scratch, iout)
     if loose:
         ctl[lay.C_RTOL] = rtol

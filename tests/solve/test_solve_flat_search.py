@@ -297,3 +297,19 @@ def test_a_last_step_that_goes_astray_leaves_the_proven_answer_in_the_result():
     err = search._verify_step(theta, 1e-12, 30.0, static, index, scratch, iout)
     assert err == abs(float(k.result[lay.R_MISS])) + 1e-12
     assert float(k.result[lay.R_MISS]) == _miss_of_one_flight(theta, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("atol, loose_atol", [(1e-3, 1e-3), (1e-14, 1e-11)])
+def test_first_flight_scales_atol_with_rtol_but_never_looser_than_asked_or_first_rtol(
+        atol, loose_atol):
+    """rtol 1e-10 with atol 1e-3 flies the first flight at atol 1e-3 (not 1): with atol
+    1e-14, at 1e-11 (the same factor 1000 as rtol)."""
+    from ballistica.core import layout as lay
+    _, k = _benchmark_workspace(atol=atol)
+    static, index, scratch, iout = k.arrays
+    start = search._flat_start(kin.angles_through(20.0, -1.5, 30.0, G)[0], 30.0, static, index,
+                               scratch)
+    search._first_flight(start, True, 20.0, 30.0, static, index, scratch, iout)
+    miss = float(k.result[lay.R_MISS])
+    assert lay.static_controls(static)[lay.C_ATOL] == atol
+    assert miss == _miss_of_one_flight(start, rtol=search.FIRST_RTOL, atol=loose_atol)
