@@ -279,7 +279,8 @@ def integrate_views(prob, method, controls, output, work):
                 break
             factor = 1.0
             if adaptive:
-                err = error_norm(y, y_new, h_try, K, E5, E3, n_stages + 1, error_kind, rtol, atol)
+                err = error_norm(y, y_new, h_try, K, E5, E3, n_stages + 1, error_kind, rtol, atol,
+                                 ytmp, ftmp)
                 if err > 1.0:
                     h = h_try * step_factor(err, error_order, True)
                     rejected += 1

@@ -140,37 +140,46 @@ def rk_dense_stages(t, y, h, method, K, prob, ytmp):
 
 
 @kernel
-def error_norm(y, y_new, h, K, E5, E3, n_rows, error_kind, rtol, atol):
+def _error_sum(w, K, n_rows, out):
+    """out[k] = sum_j w[j] K[j, k] over the first n_rows rows (zero weights skipped)
+    for the N_ERROR leading components: j outer and k inner over the compile-time
+    constant N_ERROR (unrolled, as in :func:`_combine`); per component the same sum in
+    the same order as a j-inner loop."""
+    n = N_ERROR
+    for k in range(n):
+        out[k] = 0.0
+    for j in range(n_rows):
+        a = w[j]
+        if a != 0.0:
+            for k in range(n):
+                out[k] += a * K[j, k]
+
+
+@kernel
+def error_norm(y, y_new, h, K, E5, E3, n_rows, error_kind, rtol, atol, e5, e3):
     """Scaled error norm of a step (<= 1 means accept), over the first N_ERROR
-    components (position and velocity; see core.layout)."""
+    components (position and velocity; see core.layout).  ``e5`` and ``e3`` are
+    scratch vectors (N_ERROR long at least) for the two estimates (E3 is DOP853's
+    second one)."""
     n = N_ERROR
     if error_kind == ERROR_NONE:
         return 0.0
     sum5 = 0.0
+    _error_sum(E5, K, n_rows, e5)
     if error_kind == ERROR_RMS:  # one estimate (the second is DOP853's)
         for k in range(n):
             scale = atol + rtol * max(abs(y[k]), abs(y_new[k]))
-            e5 = 0.0
-            for j in range(n_rows):
-                if E5[j] != 0.0:
-                    e5 += E5[j] * K[j, k]
-            e5 /= scale
-            sum5 += e5 * e5
+            e = e5[k] / scale
+            sum5 += e * e
         return abs(h) * math.sqrt(sum5 / n)
+    _error_sum(E3, K, n_rows, e3)
     sum3 = 0.0
     for k in range(n):
         scale = atol + rtol * max(abs(y[k]), abs(y_new[k]))
-        e5 = 0.0
-        e3 = 0.0
-        for j in range(n_rows):
-            if E5[j] != 0.0:
-                e5 += E5[j] * K[j, k]
-            if E3[j] != 0.0:
-                e3 += E3[j] * K[j, k]
-        e5 /= scale
-        e3 /= scale
-        sum5 += e5 * e5
-        sum3 += e3 * e3
+        a = e5[k] / scale
+        b = e3[k] / scale
+        sum5 += a * a
+        sum3 += b * b
     if sum5 == 0.0 and sum3 == 0.0:
         return 0.0
     return abs(h) * sum5 / math.sqrt((sum5 + 0.01 * sum3) * n)
