@@ -133,7 +133,7 @@ def integrate_views(prob, method, controls, output, work):
     arrays of ``work`` (layout.Work, reused across flights by the searches); return
     the status code."""
     y0, t0, p, events = prob.y0, prob.t0, prob.p, prob.events
-    A, B, C, E5, E3, P = method.A, method.B, method.C, method.E5, method.E3, method.P
+    P = method.P
     n_stages, n_total, error_kind = method.n_stages, method.n_total, method.error_kind
     error_order, degree, order = method.error_order, method.degree, method.order
     ctl, max_steps = controls.ctl, controls.max_steps
@@ -279,8 +279,7 @@ def integrate_views(prob, method, controls, output, work):
                 break
             factor = 1.0
             if adaptive:
-                err = error_norm(y, y_new, h_try, K, E5, E3, n_stages + 1, error_kind, rtol, atol,
-                                 ytmp, ftmp)
+                err = error_norm(y, y_new, h_try, K, method, rtol, atol, ytmp, ftmp)
                 if err > 1.0:
                     h = h_try * step_factor(err, error_order, True)
                     rejected += 1

@@ -156,14 +156,16 @@ def _error_sum(w, K, n_rows, out):
 
 
 @kernel
-def error_norm(y, y_new, h, K, E5, E3, n_rows, error_kind, rtol, atol, e5, e3):
+def error_norm(y, y_new, h, K, method, rtol, atol, e5, e3):
     """Scaled error norm of a step (<= 1 means accept), over the first N_ERROR
-    components (position and velocity; see core.layout).  ``e5`` and ``e3`` are
-    scratch vectors (N_ERROR long at least) for the two estimates (E3 is DOP853's
-    second one)."""
+    components (position and velocity; see core.layout), from the rows 0 .. n_stages
+    of K and ``method``'s (a layout.Method) error weights E5 and E3 (DOP853's second
+    estimate).  ``e5`` and ``e3`` are scratch vectors (N_ERROR long at least)."""
     n = N_ERROR
+    error_kind = method.error_kind
     if error_kind == ERROR_NONE:
         return 0.0
+    E5, E3, n_rows = method.E5, method.E3, method.n_stages + 1
     sum5 = 0.0
     _error_sum(E5, K, n_rows, e5)
     if error_kind == ERROR_RMS:  # one estimate (the second is DOP853's)
