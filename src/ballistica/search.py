@@ -38,6 +38,7 @@ from .core import layout as lay
 from .core import rhs
 from .core import roots
 from .core import status as cs
+from .core.stepping import ERROR_NONE
 from .core._jit import jit
 from .core.batch import chunk_bounds
 from .drag import TableDomainWarning
@@ -368,11 +369,21 @@ def _flat_start(guess, speed, static, index, scratch):
 
 
 @jit
+def _first_flight_is_loose(a, guess, static, index):
+    """Whether the flat search's first flight, at ``a`` (the start from ``guess``, the
+    vacuum angle), flies at FIRST_RTOL: with drag (a moved off the vacuum angle), a
+    search rtol tighter than that and an adaptive method (a fixed step, RK4, takes no
+    tolerance)."""
+    return a != guess and lay.controls_view(static, index).ctl[lay.C_RTOL] < FIRST_RTOL \
+        and lay.method_view(static, index).error_kind != ERROR_NONE
+
+
+@jit
 def _first_flight(a, loose, distance, speed, static, index, scratch, iout):
     """The flat search's first flight, at ``a``: with ``loose`` at rtol FIRST_RTOL (atol
-    scaled alike, up to FIRST_RTOL or the search's own atol), unless its miss then comes out within FIRST_TRUST times that rtol
-    times the distance (where its error could matter), when it is flown again at the
-    search's tolerances.  Its miss only sets the drop model's first step: the next angle
+    scaled alike, up to FIRST_RTOL or the search's own atol), unless its miss then comes
+    out within FIRST_TRUST times that rtol times the distance (where its error could
+    matter), when it is flown again at the search's tolerances.  Its miss only sets the drop model's first step: the next angle
     moves by ~miss / (dm/dtheta), so an error e of that miss becomes a miss ~e of the
     next flight, far inside its miss of ~miss^2 / X; the step after that (the two-flight
     model) moves the angle by ~e / X times the ratio of its step to the first (~1e-4
@@ -432,9 +443,8 @@ def _flat_root(guess, slope, speed, static, index, scratch, iout):
     fine = max(FINE_FRACTION * ftol, NOISE_FRACTION * ctl[lay.C_RTOL] * distance)
     limit = inv.ANGLE_LIMIT
     a = min(max(_flat_start(guess, speed, static, index, scratch), -limit), limit)
-    loose = a != guess and ctl[lay.C_RTOL] < FIRST_RTOL \
-        and lay.method_view(static, index).error_kind != 0
-    code = _first_flight(a, loose, distance, speed, static, index, scratch, iout)
+    code = _first_flight(a, _first_flight_is_loose(a, guess, static, index), distance, speed,
+                         static, index, scratch, iout)
     if code != cs.EVENT:
         return inv.INV_FLIGHT_FAILED, a, math.nan, 0.0
     fa = scratch[_MISS]

@@ -239,9 +239,10 @@ def _benchmark_workspace(**options):
 def _miss_of_one_flight(theta, **options):
     """The miss of one flight at ``theta`` of a fresh search with ``options`` (equal
     options share one workspace: read its slots before calling this)."""
+    from ballistica.core import layout as lay
     _, k = _benchmark_workspace(**options)
     k.miss(theta, 0, 30.0)
-    return float(k.result[0])
+    return float(k.result[lay.R_MISS])
 
 
 def test_first_flight_flies_at_the_loose_rtol_and_restores_the_search_tolerances(scipy_angle):
@@ -313,3 +314,18 @@ def test_first_flight_scales_atol_with_rtol_but_never_looser_than_asked_or_first
     miss = float(k.result[lay.R_MISS])
     assert lay.static_controls(static)[lay.C_ATOL] == atol
     assert miss == _miss_of_one_flight(start, rtol=search.FIRST_RTOL, atol=loose_atol)
+
+
+@pytest.mark.parametrize("method, rtol, at_start, loose", [
+    ("dop853", 1e-10, True, True), ("dopri5", 1e-10, True, True),
+    ("rk4", 1e-10, True, False),      # a fixed step takes no tolerance
+    ("dop853", 1e-7, True, False),    # not tighter than FIRST_RTOL
+    ("dop853", 1e-10, False, False),  # the start is the vacuum angle (no drag)
+])
+def test_first_flight_is_loose_with_drag_a_tight_rtol_and_an_adaptive_method(
+        method, rtol, at_start, loose):
+    _, k = _benchmark_workspace(method=method, rtol=rtol, atol=rtol)
+    static, index, scratch, _ = k.arrays
+    guess = kin.angles_through(20.0, -1.5, 30.0, G)[0]
+    a = search._flat_start(guess, 30.0, static, index, scratch) if at_start else guess
+    assert search._first_flight_is_loose(a, guess, static, index) == loose
