@@ -29,4 +29,5 @@ def test_buffer_sizes_follow_the_constants():
     assert layout._output_size(10, 3, True) == 10 * (n + 2) + 3 * (n + 1) \
         + 10 * n * layout.MAX_DEGREE
     assert layout.N_RESULT == 2 + n
-    assert layout.N_INDEX == layout.I_TABLE_LEN + layout.N_TABLES
+    assert layout.N_INDEX == layout.I_TABLE_LEN + layout.N_TABLES + 1
+    assert layout.I_CODED == layout.N_INDEX - 1

@@ -43,7 +43,7 @@ import numpy as np
 from . import layout as lay
 from . import status as st
 from ._jit import jit, kernel
-from .dense import dense_coefficients, dense_state
+from .dense import dense_state
 from .events import (TIME_TOL, event_rate, event_value, fires, fires_at_start, is_nonlinear,
                      step_firings)
 from .knots import NO_KNOT, aim, first_crossing, has_knots, on_knot_tolerance, table_argument
@@ -57,7 +57,7 @@ from .rhs import extremes_along as _rhs_extremes_along
 from .rhs import spin_along as _rhs_spin_along
 from .rhs import rhs
 from .stepping import (DOP853, ERROR_NONE, Tableau, error_norm, initial_step, rk_dense_stages,
-                       rk_step, step_factor)
+                       rk_step, step_dense_coefficients, step_factor)
 
 __all__ = ["integrate", "integrate_views", "dense_pieces", "aero_along", "run", "run_packed",
            "integrate_with_extremes", "run_with_extremes", "N_EXTREMES",
@@ -133,7 +133,6 @@ def integrate_views(prob, method, controls, output, work):
     arrays of ``work`` (layout.Work, reused across flights by the searches); return
     the status code."""
     y0, t0, p, events = prob.y0, prob.t0, prob.p, prob.events
-    P = method.P
     n_stages, n_total, error_kind = method.n_stages, method.n_total, method.error_kind
     error_order, degree, order = method.error_order, method.degree, method.order
     ctl, max_steps = controls.ctl, controls.max_steps
@@ -331,7 +330,7 @@ def integrate_views(prob, method, controls, output, work):
                 if n_total > n_stages + 1:
                     step_flags |= rk_dense_stages(t, y, h_try, method, K, prob, ytmp)
                     nfev += n_total - n_stages - 1
-                dense_coefficients(h_try, K, P, n_total, degree, q)
+                step_dense_coefficients(h_try, K, method, q)
             domain_flags |= step_flags
             if table_error and step_flags != 0:
                 status = st.TABLE_DOMAIN
@@ -434,7 +433,7 @@ def dense_pieces_views(prob, method, t, y, h):
         settle_end(t[i] + h[i], y_new, prob, K[method.n_stages])  # as integrate_views does
         if method.n_total > method.n_stages + 1:
             rk_dense_stages(t[i], y[i], h[i], method, K, prob, ytmp)
-        dense_coefficients(h[i], K, method.P, method.n_total, method.degree, q[i])
+        step_dense_coefficients(h[i], K, method, q[i])
     return q
 
 

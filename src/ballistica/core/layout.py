@@ -114,7 +114,8 @@ I_METHOD_LEN = 10    #: length of the method's coefficients in ``static``
 I_KEEP_DENSE = 11    #: 1 when ``out`` holds the dense coefficients of every step
 I_TABLE_WIDTH = 12   #: columns m of every table in ``static``
 I_TABLE_LEN = 13     #: N_TABLES slots: columns used by each table
-N_INDEX = I_TABLE_LEN + N_TABLES
+I_CODED = I_TABLE_LEN + N_TABLES  #: the method's written-out stage code (core.coded), or 0
+N_INDEX = I_CODED + 1
 
 # --- statistics slots (int, head of iout) -----------------------------------------------------
 S_SAMPLES, S_EVENTS, S_NFEV, S_ACCEPTED, S_REJECTED, S_DOMAIN_FLAGS = range(6)
@@ -174,6 +175,7 @@ class Method(NamedTuple):
     error_order: int
     degree: int
     order: int
+    coded: int          #: which written-out stage code (core.stepping.CODED_*), 0: none
 
 
 class Controls(NamedTuple):
@@ -339,7 +341,7 @@ def _method_view(static, index):
                   m[a_end + 2 * nt: a_end + 3 * nt], m[a_end + 3 * nt: a_end + 4 * nt],
                   m[a_end + 4 * nt: a_end + 4 * nt + nt * MAX_DEGREE].reshape(nt, MAX_DEGREE),
                   index[I_N_STAGES], nt, index[I_ERROR_KIND], index[I_ERROR_ORDER],
-                  index[I_DEGREE], index[I_ORDER])
+                  index[I_DEGREE], index[I_ORDER], index[I_CODED])
 
 
 def _controls_view(static, index):
@@ -445,13 +447,14 @@ def pack_index(n_events: int, max_steps: int, capacity: int, event_capacity: int
                meta: np.ndarray, method_len: int, keep_dense: bool,
                tables: np.ndarray, table_len: np.ndarray) -> np.ndarray:
     """The ``index`` array; ``meta`` is [n_stages, n_total, error_kind, error_order,
-    degree, order] (core.stepping.Tableau.packed)."""
+    degree, order, coded] (core.stepping.Tableau.packed)."""
     index = np.zeros(N_INDEX, dtype=np.int64)
     index[I_EVENTS] = n_events
     index[I_MAX_STEPS] = max_steps
     index[I_CAPACITY] = capacity
     index[I_EVENT_CAPACITY] = event_capacity
-    index[I_N_STAGES: I_ORDER + 1] = meta
+    index[I_N_STAGES: I_ORDER + 1] = meta[:I_ORDER + 1 - I_N_STAGES]
+    index[I_CODED] = meta[I_ORDER + 1 - I_N_STAGES]
     index[I_METHOD_LEN] = method_len
     index[I_KEEP_DENSE] = 1 if keep_dense else 0
     index[I_TABLE_WIDTH] = tables.shape[2]

@@ -18,9 +18,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import coded as cd
 from . import tableaus as tb
 from ._jit import kernel
-from .dense import MAX_DEGREE, dop853_dense_matrix, hermite_dense_matrix
+from .dense import MAX_DEGREE, dense_coefficients, dop853_dense_matrix, hermite_dense_matrix
 from .layout import N_ERROR, N_STATE
 from .rhs import rhs
 
@@ -31,6 +32,10 @@ MAX_FACTOR = 10.0
 ERROR_RMS = 0      #: RMS norm of one embedded estimate (DOPRI5)
 ERROR_DOP853 = 1   #: Hairer's combined estimate for DOP853
 ERROR_NONE = 2     #: fixed step, no estimate (RK4)
+
+# which written-out stage code of core.coded a method has (tools/build_coded_stages.py
+# writes it from the tableaus below; 0: the generic loops over the tableau's arrays)
+CODED_NONE, CODED_DOP853, CODED_DOPRI5, CODED_RK4 = 0, 1, 2, 3
 
 
 class Tableau(NamedTuple):
@@ -49,6 +54,7 @@ class Tableau(NamedTuple):
     E3: np.ndarray      #: (n_total,) second error weights (DOP853)
     P: np.ndarray       #: (n_total, MAX_DEGREE) dense-output matrix, zero padded
     degree: int         #: degree of the dense-output polynomial
+    coded: int = CODED_NONE  #: its written-out stage code in core.coded (CODED_*)
 
     @property
     def adaptive(self) -> bool:
@@ -58,10 +64,10 @@ class Tableau(NamedTuple):
         """The tableau as one flat float array and one int array, the form the
         compiled driver takes (fewer arguments to type-check on every call): the
         concatenation A (row-major), C, B, E5, E3, P (row-major), and the ints
-        [n_stages, n_total, error_kind, error_order, degree, order]."""
+        [n_stages, n_total, error_kind, error_order, degree, order, coded]."""
         flat = np.concatenate([self.A.ravel(), self.C, self.B, self.E5, self.E3, self.P.ravel()])
         meta = np.array([self.n_stages, self.n_total, self.error_kind, self.error_order,
-                         self.degree, self.order], dtype=np.int64)
+                         self.degree, self.order, self.coded], dtype=np.int64)
         return flat, meta
 
 
@@ -79,14 +85,14 @@ def _dop853() -> Tableau:
     e3 = np.zeros(16)
     e3[:13] = tb.DOP853_E3
     return Tableau("dop853", 8, 7, 12, 16, ERROR_DOP853, tb.DOP853_A, tb.DOP853_C, b, e5, e3,
-                   _pad(dop853_dense_matrix(tb.DOP853_B12, tb.DOP853_D)), 7)
+                   _pad(dop853_dense_matrix(tb.DOP853_B12, tb.DOP853_D)), 7, CODED_DOP853)
 
 
 DOPRI5 = Tableau("dopri5", 5, 4, 6, 7, ERROR_RMS, tb.DOPRI5_A, tb.DOPRI5_C, tb.DOPRI5_B,
-                 tb.DOPRI5_E, np.zeros(7), _pad(tb.DOPRI5_P), 4)
+                 tb.DOPRI5_E, np.zeros(7), _pad(tb.DOPRI5_P), 4, CODED_DOPRI5)
 DOP853 = _dop853()
 RK4 = Tableau("rk4", 4, 0, 4, 5, ERROR_NONE, tb.RK4_A, tb.RK4_C, tb.RK4_B, np.zeros(5),
-              np.zeros(5), _pad(hermite_dense_matrix(tb.RK4_B)), 3)
+              np.zeros(5), _pad(hermite_dense_matrix(tb.RK4_B)), 3, CODED_RK4)
 
 METHODS = {m.name: m for m in (DOPRI5, DOP853, RK4)}
 
@@ -117,7 +123,18 @@ def rk_step(t, y, h, method, K, prob, y_new, ytmp):
 
     Fills K[1 .. n_stages-1], y_new = y + h sum_i B_i K_i, and K[n_stages] =
     f(t + h, y_new).  Returns the OR of the table-domain flags met.
+
+    A method with written-out stage code (``method.coded``, see :mod:`.coded`) runs
+    that: the same arithmetic in the same order, without reading its weights from
+    the arrays (a DOP853 step 930 -> 550 ns with a constant C_D).
     """
+    coded = method.coded
+    if coded == CODED_DOP853:
+        return cd.dop853_step(t, y, h, K, prob, y_new, ytmp)
+    if coded == CODED_DOPRI5:
+        return cd.dopri5_step(t, y, h, K, prob, y_new, ytmp)
+    if coded == CODED_RK4:
+        return cd.rk4_step(t, y, h, K, prob, y_new, ytmp)
     A, C, n_stages = method.A, method.C, method.n_stages
     flag = 0
     for s in range(1, n_stages):
@@ -131,6 +148,8 @@ def rk_step(t, y, h, method, K, prob, y_new, ytmp):
 @kernel
 def rk_dense_stages(t, y, h, method, K, prob, ytmp):
     """Fill the extra stages a dense output needs (rows n_stages+1 .. n_total-1)."""
+    if method.coded == CODED_DOP853:
+        return cd.dop853_dense_stages(t, y, h, K, prob, ytmp)
     A, C = method.A, method.C
     flag = 0
     for s in range(method.n_stages + 1, method.n_total):
@@ -167,14 +186,21 @@ def error_norm(y, y_new, h, K, method, rtol, atol, e5, e3):
         return 0.0
     E5, E3, n_rows = method.E5, method.E3, method.n_stages + 1
     sum5 = 0.0
-    _error_sum(E5, K, n_rows, e5)
+    coded = method.coded
+    if coded == CODED_DOP853:
+        cd.dop853_error_sums(K, e5, e3)
+    elif coded == CODED_DOPRI5:
+        cd.dopri5_error_sums(K, e5, e3)
+    else:
+        _error_sum(E5, K, n_rows, e5)
     if error_kind == ERROR_RMS:  # one estimate (the second is DOP853's)
         for k in range(n):
             scale = atol + rtol * max(abs(y[k]), abs(y_new[k]))
             e = e5[k] / scale
             sum5 += e * e
         return abs(h) * math.sqrt(sum5 / n)
-    _error_sum(E3, K, n_rows, e3)
+    if coded != CODED_DOP853:
+        _error_sum(E3, K, n_rows, e3)
     sum3 = 0.0
     for k in range(n):
         scale = atol + rtol * max(abs(y[k]), abs(y_new[k]))
@@ -185,6 +211,21 @@ def error_norm(y, y_new, h, K, method, rtol, atol, e5, e3):
     if sum5 == 0.0 and sum3 == 0.0:
         return 0.0
     return abs(h) * sum5 / math.sqrt((sum5 + 0.01 * sum3) * n)
+
+
+@kernel
+def step_dense_coefficients(h, K, method, q):
+    """The dense coefficients of the step just taken (:func:`.dense.dense_coefficients`,
+    or the method's written-out code: the same sums in the same order)."""
+    coded = method.coded
+    if coded == CODED_DOP853:
+        cd.dop853_dense_coefficients(h, K, q)
+    elif coded == CODED_DOPRI5:
+        cd.dopri5_dense_coefficients(h, K, q)
+    elif coded == CODED_RK4:
+        cd.rk4_dense_coefficients(h, K, q)
+    else:
+        dense_coefficients(h, K, method.P, method.n_total, method.degree, q)
 
 
 @kernel
