@@ -365,3 +365,81 @@ def test_sphere_in_the_step_that_holds_the_apex(method, y_sphere):
                                        terminal=False), bl.Ground()])
     got = [x.t.m_as("s") for x in traj.events.named("hits_sphere")]
     assert got == pytest.approx(expected, abs=EVENT_TIME_TOL)
+
+
+# --- which steps build a dense output ---------------------------------------------------------
+
+@pytest.mark.parametrize("g0, r0, g1, r1, direction, expected", [
+    (2.0, 1.0, 2.5, -1.0, 0.0, False),    # over the apex, above the ground: turns away
+    (-2.0, -1.0, -2.5, 1.0, 0.0, False),  # a minimum below zero: turns away
+    (2.0, -1.0, 2.5, 1.0, 0.0, True),     # a minimum of positive ends may dip below zero
+    (-2.0, 1.0, -2.5, -1.0, 0.0, True),   # a maximum of negative ends may reach zero
+    (2.0, -1.0, -0.5, -1.0, -1.0, True),  # a crossing the falling way
+    (2.0, -1.0, -0.5, -1.0, 1.0, False),  # ... not the rising way, monotone: nothing
+    (-0.5, 1.0, 2.0, 1.0, 0.0, True),     # a crossing either way
+    (1.0, 1.0, 2.0, 0.5, 0.0, False),     # monotone, one side
+])
+def test_may_fire_in_step_decides_as_the_firing_search_does(g0, r0, g1, r1, direction, expected):
+    row = lowering.event_row(bl.Ground())
+    row = row.copy()
+    row[layout.E_DIRECTION] = direction
+    assert core_events.may_fire_in_step(row, g0, r0, g1, r1) is expected
+
+
+def test_a_step_the_check_passes_over_holds_no_firing():
+    """Wherever may_fire_in_step says no, the firing search on the step's real dense
+    output finds nothing: heights of a real step over the apex against 200 levels and
+    both directions."""
+    tab = stepping.DOP853
+    p = core_rhs.new_params()
+    p[core_rhs.P_GRAVITY] = G
+    p[core_rhs.P_MASS] = 1.0
+    y0 = np.zeros(N_STATE)
+    y0[:6] = [0.0, 1.0, 0.0, 3.0, 12.0, 0.0]
+    h = 2.0  # over the apex at 1.22 s
+    k = np.zeros((tab.n_total, N_STATE))
+    y1 = np.empty(N_STATE)
+    tmp = np.empty(N_STATE)
+    prob = core_flight.problem(y0, p)
+    method = core_flight.method_view(tab)
+    core_rhs.rhs(0.0, y0, prob, k[0])
+    stepping.rk_step(0.0, y0, h, method, k, prob, y1, tmp)
+    stepping.rk_dense_stages(0.0, y0, h, method, k, prob, tmp)
+    q = np.zeros((N_STATE, dense.MAX_DEGREE))
+    stepping.step_dense_coefficients(h, k, method, q)
+    work = layout._work_view(np.zeros(layout._work_size(tab.n_total, 1)), tab.n_total, 1)
+    passed = found = 0
+    for level in np.linspace(-3.0, 10.0, 200):
+        for direction in (-1.0, 0.0, 1.0):
+            row = lowering.event_row(bl.Threshold("y", f"{level} m", "either"))
+            row[layout.E_DIRECTION] = direction
+            g0 = core_events.event_value(row, 0.0, y0)
+            r0 = core_events.event_rate(row, 0.0, y0, k[0])
+            g1 = core_events.event_value(row, h, y1)
+            r1 = core_events.event_rate(row, h, y1, k[tab.n_stages])
+            count = core_events.step_firings(row, layout.Step(0.0, h, y0, q, tab.degree),
+                                             g0, r0, g1, r1, work)
+            if core_events.may_fire_in_step(row, g0, r0, g1, r1):
+                found += count > 0
+            else:
+                passed += 1
+                assert count == 0, (level, direction)
+    assert passed > 100 and found > 100
+
+
+def test_the_step_over_the_apex_builds_no_dense_output():
+    """A flight to a plane past the apex with a ground event and no apex event (a
+    search's trial flight): only the step that crosses the plane builds the dense
+    output, so the right-hand sides are the start, the first step's estimate, twelve
+    per attempted DOP853 step and DOP853's three dense stages once."""
+    body = bl.Body("57 g", "6.7 cm", drag=0.55)
+    air = bl.Environment(gravity="9.81 m/s^2", air=bl.Air(density="1.225 kg/m^3"))
+    force = lowering.force_model(body, air)
+    events = lowering.event_rows((bl.CrossesPlane(x="25 m"), bl.Ground()))
+    y0 = np.array([0.0, 1.0, 0.0, 25.0, 12.0, 0.0])  # the apex at about x = 17 m
+    raw = core_flight.run(y0, np.array(force.params), events, stepping.DOP853)
+    assert raw.status == Status.EVENT and raw.event_index.tolist() == [0]
+    assert raw.y[:, 4].max() > 0.0 > raw.y[-1, 4]  # flew over the apex
+    attempts = raw.accepted + raw.rejected
+    assert attempts >= 4
+    assert raw.nfev == 2 + 12 * attempts + 3

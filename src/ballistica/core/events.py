@@ -261,6 +261,18 @@ def is_nonlinear(row):
 
 
 @kernel
+def may_fire_in_step(row, g0, r0, g1, r1):
+    """Could a linear event fire inside the step whose ends have values g0, g1 and rates
+    r0, r1?  Exactly the cases in which :func:`step_firings` looks inside the step
+    (:func:`_interval_firings` on the whole step): a crossing between the ends, or an
+    interior extremum that does not turn away from zero.  When no event may fire, the
+    step's dense output is not built (on the step over the apex, the ground's height
+    has a maximum with both ends above zero: nothing to locate there).  A nonlinear
+    event examines every step's dense output anyway (its caller's rule)."""
+    return (r0 * r1 < 0.0 and not _turns_away(g0, r0, g1)) or fires(row[E_DIRECTION], g0, g1)
+
+
+@kernel
 def step_firings(row, step, g0, r0, g1, r1, work):
     """Firings of one event inside a ``step`` (a layout.Step: start time t0, width h,
     start state y0, dense coefficients q of degree ``degree``), as thetas (ascending)

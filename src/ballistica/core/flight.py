@@ -44,8 +44,8 @@ from . import layout as lay
 from . import status as st
 from ._jit import jit, kernel
 from .dense import dense_state
-from .events import (TIME_TOL, event_rate, event_value, fires, fires_at_start, is_nonlinear,
-                     step_firings)
+from .events import (TIME_TOL, event_rate, event_value, fires_at_start, is_nonlinear,
+                     may_fire_in_step, step_firings)
 from .knots import NO_KNOT, aim, first_crossing, has_knots, on_knot_tolerance, table_argument
 from .layout import (C_ATOL, C_FIXED_STEP, C_FIRST_STEP, C_KEEP_DENSE, C_MAX_STEP, C_NO_SAMPLES,
                      C_RTOL, C_T_MAX, C_TABLE_ERROR, E_DIRECTION, E_TERMINAL, I_CAPACITY,
@@ -324,7 +324,7 @@ def integrate_views(prob, method, controls, output, work):
             for e in range(n_ev):
                 g_new[e] = event_value(events[e], t_end, y_new)
                 r_new[e] = event_rate(events[e], t_end, y_new, K[n_stages])
-                if r_old[e] * r_new[e] < 0.0 or fires(events[e, E_DIRECTION], g_old[e], g_new[e]):
+                if may_fire_in_step(events[e], g_old[e], r_old[e], g_new[e], r_new[e]):
                     maybe = True
             if maybe:
                 if n_total > n_stages + 1:
