@@ -93,7 +93,7 @@ class Body:
         self._source = source
         # equal bodies have equal SI values and drag models (__eq__): those two make the
         # hash (the spin models' hashes are Python calls; immutable: hashed once)
-        self._hash = hash((si, model))
+        self._hash = self._hash_of()
         self.__class__ = Body
 
     @classmethod
@@ -212,6 +212,10 @@ class Body:
 
     def __hash__(self) -> int:
         return self._hash
+
+    def _hash_of(self) -> int:
+        """The hash of the SI values and the drag model (what __eq__ compares first)."""
+        return hash((self._si, self._drag))
 
     def __repr__(self) -> str:
         return f"Body<{self.describe()}>"

@@ -348,7 +348,7 @@ class CdTable(DragModel):
         object.__setattr__(self, "_core", core)
         object.__setattr__(self, "_hash_key", (data.variable, data.x.tobytes(), data.cd.tobytes(),
                                                self._scale, extrapolation))
-        object.__setattr__(self, "_hash", hash(self._hash_key))  # immutable: once
+        object.__setattr__(self, "_hash", self._hash_of())  # immutable: once
 
     @classmethod
     def from_data(cls, data: "table_io.TableData", scale: float | None = None,
@@ -456,6 +456,9 @@ class CdTable(DragModel):
 
     def __hash__(self) -> int:
         return self._hash
+
+    def _hash_of(self) -> int:
+        return hash(self._hash_key)
 
     def __repr__(self) -> str:
         return f"CdTable<{self.describe()}>"

@@ -290,8 +290,8 @@ class SpinDrag(_Frozen):
         if isinstance(coefficient, bool) or not isinstance(coefficient, (int, float)) or \
                 not math.isfinite(coefficient):
             raise InputError("body.spin_drag.coefficient", coefficient, "a finite plain number")
-        _set(self, _kind=kind, _coefficient=float(coefficient), _source=source,
-             _hash=hash((SpinDrag, kind, float(coefficient))))  # immutable: once
+        _set(self, _kind=kind, _coefficient=float(coefficient), _source=source)
+        _set(self, _hash=self._hash_of())  # immutable: hashed once
 
     @property
     def kind(self) -> str:
@@ -325,6 +325,9 @@ class SpinDrag(_Frozen):
     def __hash__(self) -> int:
         return self._hash
 
+    def _hash_of(self) -> int:
+        return hash((SpinDrag, self._kind, self._coefficient))
+
     def __repr__(self) -> str:
         return f"SpinDrag({self._kind!r}, {self._coefficient!r})"
 
@@ -350,8 +353,8 @@ class SpinDecay(_Frozen):
     def __init__(self, kind: str = "none", parameter: float = 0.0, source: str = ""):
         if kind not in ("none", "exponential", "torque"):
             raise InputError("spin_decay.kind", kind, "'none', 'exponential' or 'torque'")
-        _set(self, _kind=kind, _parameter=float(parameter), _source=source,
-             _hash=hash((SpinDecay, kind, float(parameter))))  # immutable: once
+        _set(self, _kind=kind, _parameter=float(parameter), _source=source)
+        _set(self, _hash=self._hash_of())  # immutable: hashed once
 
     @classmethod
     def exponential(cls, time_constant: QuantityLike, source: str = "") -> "SpinDecay":
@@ -398,6 +401,9 @@ class SpinDecay(_Frozen):
 
     def __hash__(self) -> int:
         return self._hash
+
+    def _hash_of(self) -> int:
+        return hash((SpinDecay, self._kind, self._parameter))
 
     def __repr__(self) -> str:
         return f"SpinDecay({self._kind!r}, {self._parameter!r})"

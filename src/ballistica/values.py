@@ -120,6 +120,8 @@ def _rebuild_slots(cls: type, state: tuple[tuple[str, Any], ...]) -> Any:
     obj = object.__new__(cls)
     for name, value in state:
         object.__setattr__(obj, name, value)
+    if "_hash" in _slot_names(cls):  # hashed again here: see reduce_slots
+        object.__setattr__(obj, "_hash", obj._hash_of())
     return obj
 
 
@@ -127,7 +129,13 @@ def reduce_slots(self: Any) -> tuple[Any, tuple[type, tuple[tuple[str, Any], ...
     """``__reduce__`` of an immutable slotted class whose ``__setattr__`` refuses every
     write (Body, the drag and lift models, Validity, Spin, EarthRotation): pickle and
     ``copy`` rebuild it slot by slot, as its constructor filled it, without running the
-    constructor's checks again (the values passed them when the object was made)."""
+    constructor's checks again (the values passed them when the object was made).
+
+    A class that keeps its hash in a ``_hash`` slot is hashed again by its
+    ``_hash_of()`` (the constructor's formula): the hash of a string differs from one
+    process to the next (PYTHONHASHSEED), so a hash carried over from the process that
+    pickled it would make an object equal to a local one but hashed apart from it (a
+    dict of bodies in a Dask worker would hold both)."""
     state = tuple((name, getattr(self, name)) for name in _slot_names(type(self))
-                  if hasattr(self, name))
+                  if name != "_hash" and hasattr(self, name))
     return _rebuild_slots, (type(self), state)
