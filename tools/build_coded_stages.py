@@ -6,7 +6,9 @@ estimates with 21 more and its dense output with 52 (P); the generic loops of
 ``core.stepping`` read each weight from the packed tableau and test it against zero
 on every step.  Written out, every combination is a fixed sequence of multiply-adds
 into one register per component: measured here, a DOP853 step with a constant-Cd
-right-hand side took 550 ns against 930 ns.
+right-hand side took 550 ns against 930 ns, and 325 ns with the right-hand side
+inlined into it (``core.rhs.rhs_inlined``: a call's arguments cost more than a
+constant-Cd evaluation).
 
 The written-out code does the generic code's arithmetic in the generic code's order
 (per component, the terms of each sum in increasing stage index, the zero weights
@@ -54,7 +56,7 @@ from __future__ import annotations
 
 from ._jit import kernel
 from .layout import N_ERROR, N_STATE
-from .rhs import rhs
+from .rhs import rhs_inlined
 '''
 
 
@@ -87,9 +89,9 @@ def _step(name: str, tab) -> list[str]:
            f'    """One {tab.name.upper()} step (as ``stepping.rk_step``)."""', "    flag = 0"]
     for s in range(1, ns):
         out += _combination("ytmp", _terms(tab.A[s], s))
-        out.append(f"    flag |= rhs({_stage_time(tab.C[s])}, ytmp, prob, K[{s}])")
+        out.append(f"    flag |= rhs_inlined({_stage_time(tab.C[s])}, ytmp, prob, K[{s}])")
     out += _combination("y_new", _terms(tab.B, ns))
-    out.append(f"    flag |= rhs(t + h, y_new, prob, K[{ns}])")
+    out.append(f"    flag |= rhs_inlined(t + h, y_new, prob, K[{ns}])")
     out.append("    return flag")
     return out
 
@@ -100,7 +102,7 @@ def _dense_stages(name: str, tab) -> list[str]:
            '``stepping.rk_dense_stages``)."""', "    flag = 0"]
     for s in range(tab.n_stages + 1, tab.n_total):
         out += _combination("ytmp", _terms(tab.A[s], s))
-        out.append(f"    flag |= rhs({_stage_time(tab.C[s])}, ytmp, prob, K[{s}])")
+        out.append(f"    flag |= rhs_inlined({_stage_time(tab.C[s])}, ytmp, prob, K[{s}])")
     out.append("    return flag")
     return out
 

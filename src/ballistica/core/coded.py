@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from ._jit import kernel
 from .layout import N_ERROR, N_STATE
-from .rhs import rhs
+from .rhs import rhs_inlined
 
 
 @kernel
@@ -35,33 +35,33 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc = 0.0
         acc += 0.05260015195876773 * K[0, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.05260015195876773 * h, ytmp, prob, K[1])
+    flag |= rhs_inlined(t + 0.05260015195876773 * h, ytmp, prob, K[1])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.0197250569845379 * K[0, k]
         acc += 0.0591751709536137 * K[1, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.0789002279381516 * h, ytmp, prob, K[2])
+    flag |= rhs_inlined(t + 0.0789002279381516 * h, ytmp, prob, K[2])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.02958758547680685 * K[0, k]
         acc += 0.08876275643042054 * K[2, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.1183503419072274 * h, ytmp, prob, K[3])
+    flag |= rhs_inlined(t + 0.1183503419072274 * h, ytmp, prob, K[3])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.2413651341592667 * K[0, k]
         acc += -0.8845494793282861 * K[2, k]
         acc += 0.924834003261792 * K[3, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.2816496580927726 * h, ytmp, prob, K[4])
+    flag |= rhs_inlined(t + 0.2816496580927726 * h, ytmp, prob, K[4])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.037037037037037035 * K[0, k]
         acc += 0.17082860872947386 * K[3, k]
         acc += 0.12546768756682242 * K[4, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.3333333333333333 * h, ytmp, prob, K[5])
+    flag |= rhs_inlined(t + 0.3333333333333333 * h, ytmp, prob, K[5])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.037109375 * K[0, k]
@@ -69,7 +69,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += 0.06021653898045596 * K[4, k]
         acc += -0.017578125 * K[5, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.25 * h, ytmp, prob, K[6])
+    flag |= rhs_inlined(t + 0.25 * h, ytmp, prob, K[6])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.03709200011850479 * K[0, k]
@@ -78,7 +78,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += -0.015319437748624402 * K[5, k]
         acc += 0.008273789163814023 * K[6, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.3076923076923077 * h, ytmp, prob, K[7])
+    flag |= rhs_inlined(t + 0.3076923076923077 * h, ytmp, prob, K[7])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.6241109587160757 * K[0, k]
@@ -88,7 +88,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += 20.154067550477894 * K[6, k]
         acc += -43.48988418106996 * K[7, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.6512820512820513 * h, ytmp, prob, K[8])
+    flag |= rhs_inlined(t + 0.6512820512820513 * h, ytmp, prob, K[8])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.47766253643826434 * K[0, k]
@@ -99,7 +99,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += -33.28821096898486 * K[7, k]
         acc += -0.020331201708508627 * K[8, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.6 * h, ytmp, prob, K[9])
+    flag |= rhs_inlined(t + 0.6 * h, ytmp, prob, K[9])
     for k in range(N_STATE):
         acc = 0.0
         acc += -0.9371424300859873 * K[0, k]
@@ -111,7 +111,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += 2.4936055526796523 * K[8, k]
         acc += -3.0467644718982196 * K[9, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.8571428571428571 * h, ytmp, prob, K[10])
+    flag |= rhs_inlined(t + 0.8571428571428571 * h, ytmp, prob, K[10])
     for k in range(N_STATE):
         acc = 0.0
         acc += 2.273310147516538 * K[0, k]
@@ -124,7 +124,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += 12.360567175794303 * K[9, k]
         acc += 0.6433927460157636 * K[10, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 1.0 * h, ytmp, prob, K[11])
+    flag |= rhs_inlined(t + 1.0 * h, ytmp, prob, K[11])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.054293734116568765 * K[0, k]
@@ -136,7 +136,7 @@ def dop853_step(t, y, h, K, prob, y_new, ytmp):
         acc += 0.20136540080403034 * K[10, k]
         acc += 0.04471061572777259 * K[11, k]
         y_new[k] = y[k] + h * acc
-    flag |= rhs(t + h, y_new, prob, K[12])
+    flag |= rhs_inlined(t + h, y_new, prob, K[12])
     return flag
 
 
@@ -155,7 +155,7 @@ def dop853_dense_stages(t, y, h, K, prob, ytmp):
         acc += 0.007567897660545699 * K[11, k]
         acc += -0.008298 * K[12, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.1 * h, ytmp, prob, K[13])
+    flag |= rhs_inlined(t + 0.1 * h, ytmp, prob, K[13])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.03183464816350214 * K[0, k]
@@ -167,7 +167,7 @@ def dop853_dense_stages(t, y, h, K, prob, ytmp):
         acc += -0.00034046500868740456 * K[12, k]
         acc += 0.1413124436746325 * K[13, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.2 * h, ytmp, prob, K[14])
+    flag |= rhs_inlined(t + 0.2 * h, ytmp, prob, K[14])
     for k in range(N_STATE):
         acc = 0.0
         acc += -0.42889630158379194 * K[0, k]
@@ -179,7 +179,7 @@ def dop853_dense_stages(t, y, h, K, prob, ytmp):
         acc += 2.9475147891527724 * K[13, k]
         acc += -9.15095847217987 * K[14, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.7777777777777778 * h, ytmp, prob, K[15])
+    flag |= rhs_inlined(t + 0.7777777777777778 * h, ytmp, prob, K[15])
     return flag
 
 
@@ -383,20 +383,20 @@ def dopri5_step(t, y, h, K, prob, y_new, ytmp):
         acc = 0.0
         acc += 0.2 * K[0, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.2 * h, ytmp, prob, K[1])
+    flag |= rhs_inlined(t + 0.2 * h, ytmp, prob, K[1])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.075 * K[0, k]
         acc += 0.225 * K[1, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.3 * h, ytmp, prob, K[2])
+    flag |= rhs_inlined(t + 0.3 * h, ytmp, prob, K[2])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.9777777777777777 * K[0, k]
         acc += -3.7333333333333334 * K[1, k]
         acc += 3.5555555555555554 * K[2, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.8 * h, ytmp, prob, K[3])
+    flag |= rhs_inlined(t + 0.8 * h, ytmp, prob, K[3])
     for k in range(N_STATE):
         acc = 0.0
         acc += 2.9525986892242035 * K[0, k]
@@ -404,7 +404,7 @@ def dopri5_step(t, y, h, K, prob, y_new, ytmp):
         acc += 9.822892851699436 * K[2, k]
         acc += -0.2908093278463649 * K[3, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.8888888888888888 * h, ytmp, prob, K[4])
+    flag |= rhs_inlined(t + 0.8888888888888888 * h, ytmp, prob, K[4])
     for k in range(N_STATE):
         acc = 0.0
         acc += 2.8462752525252526 * K[0, k]
@@ -413,7 +413,7 @@ def dopri5_step(t, y, h, K, prob, y_new, ytmp):
         acc += 0.2784090909090909 * K[3, k]
         acc += -0.2735313036020583 * K[4, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 1.0 * h, ytmp, prob, K[5])
+    flag |= rhs_inlined(t + 1.0 * h, ytmp, prob, K[5])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.09114583333333333 * K[0, k]
@@ -422,7 +422,7 @@ def dopri5_step(t, y, h, K, prob, y_new, ytmp):
         acc += -0.322376179245283 * K[4, k]
         acc += 0.13095238095238096 * K[5, k]
         y_new[k] = y[k] + h * acc
-    flag |= rhs(t + h, y_new, prob, K[6])
+    flag |= rhs_inlined(t + h, y_new, prob, K[6])
     return flag
 
 
@@ -500,17 +500,17 @@ def rk4_step(t, y, h, K, prob, y_new, ytmp):
         acc = 0.0
         acc += 0.5 * K[0, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.5 * h, ytmp, prob, K[1])
+    flag |= rhs_inlined(t + 0.5 * h, ytmp, prob, K[1])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.5 * K[1, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 0.5 * h, ytmp, prob, K[2])
+    flag |= rhs_inlined(t + 0.5 * h, ytmp, prob, K[2])
     for k in range(N_STATE):
         acc = 0.0
         acc += 1.0 * K[2, k]
         ytmp[k] = y[k] + h * acc
-    flag |= rhs(t + 1.0 * h, ytmp, prob, K[3])
+    flag |= rhs_inlined(t + 1.0 * h, ytmp, prob, K[3])
     for k in range(N_STATE):
         acc = 0.0
         acc += 0.16666666666666666 * K[0, k]
@@ -518,7 +518,7 @@ def rk4_step(t, y, h, K, prob, y_new, ytmp):
         acc += 0.3333333333333333 * K[2, k]
         acc += 0.16666666666666666 * K[3, k]
         y_new[k] = y[k] + h * acc
-    flag |= rhs(t + h, y_new, prob, K[4])
+    flag |= rhs_inlined(t + h, y_new, prob, K[4])
     return flag
 
 

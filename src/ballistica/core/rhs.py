@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from . import aero, atmosphere, lift
-from ._jit import kernel
+from ._jit import inline, kernel
 
 # the parameter slots P_* and the state length live in the layout module
 from .layout import (N_PARAMS, N_STATE, P_AIR_KIND, P_ALTITUDE, P_AREA, P_DECAY_KIND,  # noqa: E402,F401
@@ -198,6 +198,13 @@ def rhs(t, s, prob, out):
     out[S_SPIN + 1] = -rate * s[S_SPIN + 1]
     out[S_SPIN + 2] = -rate * s[S_SPIN + 2]
     return flag
+
+
+#: :func:`rhs` inlined into each caller (numba IR inlining), for the written-out stage
+#: code of :mod:`.coded`: a call passes the problem's arrays as some fifty machine words,
+#: which cost more than a constant-C_D evaluation itself (a DOP853 step, twelve
+#: evaluations, 496 -> 325 ns measured).  The same source, so the same arithmetic.
+rhs_inlined = inline(getattr(rhs, "py_func", rhs))
 
 
 @kernel
