@@ -42,7 +42,7 @@ import numpy as np
 
 from . import layout as lay
 from . import status as st
-from ._jit import jit, kernel
+from ._jit import inline, jit, kernel
 from .dense import dense_state
 from .events import (TIME_TOL, event_rate, event_value, fires_at_start, is_nonlinear,
                      may_fire_in_step, step_firings)
@@ -95,7 +95,7 @@ def flush_subnormal(a):
     return flushed
 
 
-@kernel
+@inline
 def settle_end(t_end, y_new, prob, f_end):
     """After a step to (t_end, y_new) with f_end = f(t_end, y_new): flush subnormal
     components of y_new (:func:`flush_subnormal`) and, if there were any, evaluate

@@ -49,7 +49,7 @@ from __future__ import annotations
 import math
 
 from . import aero, lift
-from ._jit import kernel
+from ._jit import inline, kernel
 from .layout import (N_STATE, P_DIAMETER, P_DRAG_KIND, P_LIFT_KIND, P_WIND, S_SPIN, T_DRAG,
                      T_LIFT)
 from .rhs import air_properties, rhs, spin_rate
@@ -89,7 +89,7 @@ def has_knots(prob, which):
     return False
 
 
-@kernel
+@inline
 def table_argument(prob, s, which):
     """The argument of table ``which`` (T_DRAG or T_LIFT) at state s, in the table's own
     coordinate: ln Re or Mach for drag, the spin factor S = r |w| / |u| for lift; NaN
@@ -235,7 +235,7 @@ def _rate_change(prob, which, y1, f1, rate, eps, tmp):
     return (argument_rate(prob, which, y1, f1, a1, eps, tmp) - rate) / eps
 
 
-@kernel
+@inline
 def aim(prob, y, f0, args, skips, history, h, on_knot, work):
     """The step width that ends on the first interior knot either table is predicted to
     reach within h (h itself if none), the number of right-hand-side evaluations
@@ -337,7 +337,7 @@ def crossing_theta(prob, which, knot, span, h, y0, f0, y1, f1, tmp):
     return theta
 
 
-@kernel
+@inline
 def first_crossing(prob, ends, skips, on_knot, h, y, y_new, K, n_stages, tmp):
     """The first knot an accepted step passes inside: (theta in (0, 1) of the crossing on
     the step's Hermite interpolant, the table (T_DRAG or T_LIFT), the knot's index), or

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import coded as cd
 from . import tableaus as tb
-from ._jit import kernel
+from ._jit import inline, kernel
 from .dense import MAX_DEGREE, dense_coefficients, dop853_dense_matrix, hermite_dense_matrix
 from .layout import N_ERROR, N_STATE
 from .rhs import rhs
@@ -116,7 +116,7 @@ def _combine(y, h, w, K, n_cols, out):
         out[k] = y[k] + h * out[k]
 
 
-@kernel
+@inline
 def rk_step(t, y, h, method, K, prob, y_new, ytmp):
     """Take one step from (t, y) with K[0] = f(t, y) already filled (``method`` a
     layout.Method, ``prob`` a layout.Problem).
@@ -145,7 +145,7 @@ def rk_step(t, y, h, method, K, prob, y_new, ytmp):
     return flag
 
 
-@kernel
+@inline
 def rk_dense_stages(t, y, h, method, K, prob, ytmp):
     """Fill the extra stages a dense output needs (rows n_stages+1 .. n_total-1)."""
     if method.coded == CODED_DOP853:
@@ -174,7 +174,7 @@ def _error_sum(w, K, n_rows, out):
                 out[k] += a * K[j, k]
 
 
-@kernel
+@inline
 def error_norm(y, y_new, h, K, method, rtol, atol, e5, e3):
     """Scaled error norm of a step (<= 1 means accept), over the first N_ERROR
     components (position and velocity; see core.layout), from the rows 0 .. n_stages
@@ -213,7 +213,7 @@ def error_norm(y, y_new, h, K, method, rtol, atol, e5, e3):
     return abs(h) * sum5 / math.sqrt((sum5 + 0.01 * sum3) * n)
 
 
-@kernel
+@inline
 def step_dense_coefficients(h, K, method, q):
     """The dense coefficients of the step just taken (:func:`.dense.dense_coefficients`,
     or the method's written-out code: the same sums in the same order)."""
