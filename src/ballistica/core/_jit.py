@@ -8,7 +8,10 @@ Four decorators:
   that allocate arrays (the driver loops).
 * ``inline`` is ``kernel`` inlined into each caller (numba IR inlining), for a few
   lines of arithmetic that a hot loop calls per component (no call, and a caller's
-  constant arguments fold into it).
+  constant arguments fold into it), and for the integrator's per-step helpers that
+  take the problem's or the method's views: a call passes each array as seven to
+  eleven machine words (pointers, sizes, shape, strides), so a view of five arrays
+  costs some fifty words a call, more than a constant-C_D right-hand side itself.
 * ``kernel`` is ``jit`` without numba's reference-counting runtime, for the leaf
   functions of the hot path (right-hand side, drag lookup, one step, dense output,
   event functions) that never allocate.  Each reference-count operation on an array
