@@ -368,3 +368,18 @@ def test_launch_from_si_is_the_launch_of_its_floats():
     assert launch == bl.Launch(speed="30 m/s", angle="0.1 rad", position=("1 m", "2.5 m", "-0.5 m"),
                                azimuth="0.2 rad")
     assert launch.speed.units == Q_(1, "m/s").units and launch.position[1].m_as("m") == 2.5
+
+
+def test_an_environment_hashes_its_compared_fields_once():
+    """Environment keeps the hash of the fields it compares (its Earth rotation and SI
+    values), computed once: equal environments built from other strings hash alike,
+    a changed one (by replace) is hashed afresh, and the hash is the plain tuple's."""
+    a = bl.Environment(gravity="9.81 m/s^2", air=bl.Air(density="1.225 kg/m^3"),
+                       earth_rotation=bl.EarthRotation(latitude="45 deg"))
+    b = bl.Environment(gravity="981 cm/s^2", air=bl.Air(density="1225 g/m^3"),
+                       earth_rotation=bl.EarthRotation(latitude="45 deg"))
+    assert a == b and hash(a) == hash(b) == hash((a.earth_rotation, a.to_si()))
+    windy = dataclasses.replace(a, wind=("2 m/s", "0 m/s", "0 m/s"))
+    assert windy != a and hash(windy) == hash((windy.earth_rotation, windy.to_si()))
+    assert hash(windy) != hash(a)
+    assert len({a, b, windy}) == 2

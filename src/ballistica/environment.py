@@ -224,6 +224,7 @@ class Environment:
     wind: Any = field(default=None, compare=False)
     earth_rotation: "EarthRotation | None" = None
     _si: EnvironmentSI = field(init=False, repr=False)
+    _hash: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # Runs on the mutable draft (values.frozen_value); a check that passes costs one
@@ -251,6 +252,11 @@ class Environment:
             if isinstance(wind, list):
                 self.wind = tuple(wind)
         self._si = tuple.__new__(EnvironmentSI, (g, None if air is None else air._si, w))
+        # the fields __eq__ compares, hashed once (floats only: the same in every process)
+        self._hash = hash((earth, self._si))
+
+    def __hash__(self) -> int:
+        return self._hash
 
     @classmethod
     def vacuum(cls, gravity: QuantityLike = "9.80665 m/s^2") -> "Environment":

@@ -736,6 +736,24 @@ def _length(value: QuantityLike, field: str) -> float:
     return to_si(value, "length", field)
 
 
+class _HashedKey:
+    """A tuple key hashed once: the per-thread store of workspaces is looked up on
+    every solve, and hashing the geometry's tuple (twelve items, the force model among
+    them) cost more than the lookup."""
+
+    __slots__ = ("key", "_hash")
+
+    def __init__(self, key: tuple):
+        self.key = key
+        self._hash = hash(key)
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _HashedKey) and other.key == self.key
+
+
 class _AimSetup(NamedTuple):
     """An AimProblem's arguments validated and lowered to SI (immutable: shared by the
     problems built from equal arguments)."""
@@ -753,6 +771,7 @@ class _AimSetup(NamedTuple):
     atol: float
     kernel_key: tuple  #: what its workspaces are built from (see AimProblem._kernel)
     floor: float       #: m, the floor of its miss flights
+    flat_key: _HashedKey  #: the key of the workspace at that floor and the target's x
 
 
 def _aim_setup(target: Any, speed: Any, body: Any, environment: Any, gravity: Any, height: Any,
@@ -782,8 +801,9 @@ def _aim_setup(target: Any, speed: Any, body: Any, environment: Any, gravity: An
     # workspaces are shared by problems of the same geometry (per thread, see _kernel);
     # the force model stands for body and environment (one per equal pair)
     kernel_key = (x, y, h, psi, method, max_steps, rtol, atol, force, spin)
+    floor = min(y, h) - max(x, 10.0)
     return _AimSetup(x, y, h, v, tol, psi, spin, spin_vector, force, rtol, atol, kernel_key,
-                     min(y, h) - max(x, 10.0))
+                     floor, _HashedKey(kernel_key + (floor, None)))
 
 
 _SETUPS: dict[tuple, _AimSetup] = {}  #: setups by their arguments (of plain types)
@@ -870,7 +890,7 @@ class AimProblem:
                 _SETUPS[key] = setup
         (self.x, self.y, self.height, self.speed, self.tolerance, self.azimuth, self.spin,
          self._spin_vector, self.force, self._rtol, self._atol, self._kernel_key,
-         self._floor_y) = setup
+         self._floor_y, self._flat_key) = setup
         self.max_total_steps = int(max_total_steps)
         self.max_evaluations = max_evaluations
         self._method = method
@@ -891,7 +911,10 @@ class AimProblem:
         k = self._mine.get((floor, distance))
         if k is None:
             store = _workspaces()
-            key = self._kernel_key + (floor, distance)
+            if distance is None and floor == self._floor_y:
+                key: Any = self._flat_key  # (a _HashedKey never equals a tuple key)
+            else:
+                key = self._kernel_key + (floor, distance)
             k = store.get(key)
             if k is None:
                 k = Workspace(lowering.aim_problem(
@@ -970,7 +993,7 @@ class AimProblem:
 
     def _finish(self, k: Workspace) -> None:
         drag = self.force.drag
-        if int(k.counters[lay.C_DOMAIN]) and drag is not None and not self.force.table_error:
+        if drag is not None and not self.force.table_error and k.counters[lay.C_DOMAIN]:
             lo, hi = drag.domain
             warnings.warn(TableDomainWarning(
                 f"Cd table '{drag.name}' covers {lo:.4g} to {hi:.4g}; some trial flights "

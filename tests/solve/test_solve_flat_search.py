@@ -329,3 +329,18 @@ def test_first_flight_is_loose_with_drag_a_tight_rtol_and_an_adaptive_method(
     guess = kin.angles_through(20.0, -1.5, 30.0, G)[0]
     a = search._flat_start(guess, 30.0, static, index, scratch) if at_start else guess
     assert search._first_flight_is_loose(a, guess, static, index) == loose
+
+
+def test_problems_of_one_geometry_share_their_workspace_and_others_do_not():
+    """The per-thread store of workspaces finds the one of an equal geometry (two
+    problems built from equal strings, the flat key hashed once) and keeps apart the
+    workspaces of another floor, another target distance and another rtol."""
+    a = solve.AimProblem(("20 m", "1 m"), "30 m/s", BALL, AIR, height="2.5 m")
+    b = solve.AimProblem(("2000 cm", "100 cm"), "30 m/s", BALL, AIR, height="250 cm")
+    ka, kb = a._kernel(a._floor()), b._kernel(b._floor())
+    assert ka is kb
+    assert a._kernel(a._floor() - 1.0) is not ka
+    assert a._kernel(a._floor(), 25.0) is not ka
+    c = solve.AimProblem(("20 m", "1 m"), "30 m/s", BALL, AIR, height="2.5 m", rtol=1e-9)
+    assert c._kernel(c._floor()) is not ka
+    assert a.angles(branch="flat") == b.angles(branch="flat")
