@@ -126,7 +126,8 @@ def rk_step(t, y, h, method, K, prob, y_new, ytmp):
 
     A method with written-out stage code (``method.coded``, see :mod:`.coded`) runs
     that: the same arithmetic in the same order, without reading its weights from
-    the arrays (a DOP853 step 930 -> 550 ns with a constant C_D).
+    the arrays, with the right-hand side inlined (a DOP853 step with a constant C_D:
+    930 ns generic, 325 ns written out).
     """
     coded = method.coded
     if coded == CODED_DOP853:
