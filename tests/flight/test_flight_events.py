@@ -302,6 +302,28 @@ def test_unreached_events_are_absent_and_named_lookup_says_what_fired():
     assert traj.events.get("time") is None
 
 
+def _vacuum_step(start, h):
+    """One DOP853 step of width h in a vacuum from the 6-component ``start``: (y0, y1,
+    the stage rows K, the dense coefficients q), each with N_STATE components."""
+    tab = stepping.DOP853
+    p = core_rhs.new_params()
+    p[core_rhs.P_GRAVITY] = G
+    p[core_rhs.P_MASS] = 1.0
+    y0 = np.zeros(N_STATE)  # position, velocity and (zero) spin: the kernels' state
+    y0[:6] = start
+    k = np.zeros((tab.n_total, N_STATE))
+    y1 = np.empty(N_STATE)
+    tmp = np.empty(N_STATE)
+    prob = core_flight.problem(y0, p)
+    method = core_flight.method_view(tab)
+    core_rhs.rhs(0.0, y0, prob, k[0])
+    stepping.rk_step(0.0, y0, h, method, k, prob, y1, tmp)
+    stepping.rk_dense_stages(0.0, y0, h, method, k, prob, tmp)
+    q = np.zeros((N_STATE, dense.MAX_DEGREE))
+    dense.dense_coefficients(h, k, tab.P, tab.n_total, tab.degree, q)
+    return y0, y1, k, q
+
+
 # --- two extrema of a sphere's distance inside one step ----------------------------
 # (a bug found by these tests: step_firings used to look for one interior extremum
 # only, from the rate's sign at the ends of the step, and the engine built the dense
@@ -316,21 +338,7 @@ def test_step_firings_finds_sphere_entries_between_turns(h, n_entries):
     down: both ends are outside and approaching, so the ends' rates agree and show
     nothing (enter, leave, apex inside); the step of 2.5 s holds both entries."""
     tab = stepping.DOP853
-    p = core_rhs.new_params()
-    p[core_rhs.P_GRAVITY] = G
-    p[core_rhs.P_MASS] = 1.0
-    y0 = np.zeros(N_STATE)  # position, velocity and (zero) spin: the kernels' state
-    y0[:6] = [0.0, 1.0, 0.0, 0.0, 12.0, 0.0]
-    k = np.zeros((tab.n_total, N_STATE))
-    y1 = np.empty(N_STATE)
-    tmp = np.empty(N_STATE)
-    prob = core_flight.problem(y0, p)
-    method = core_flight.method_view(tab)
-    core_rhs.rhs(0.0, y0, prob, k[0])
-    stepping.rk_step(0.0, y0, h, method, k, prob, y1, tmp)
-    stepping.rk_dense_stages(0.0, y0, h, method, k, prob, tmp)
-    q = np.zeros((N_STATE, dense.MAX_DEGREE))
-    dense.dense_coefficients(h, k, tab.P, tab.n_total, tab.degree, q)
+    y0, y1, k, q = _vacuum_step([0.0, 1.0, 0.0, 0.0, 12.0, 0.0], h)
     row = lowering.event_row(bl.HitsSphere(center=("0 m", "5.2 m", "0.05 m"), radius="0.1 m"))
     g0 = core_events.event_value(row, 0.0, y0)
     r0 = core_events.event_rate(row, 0.0, y0, k[0])
@@ -391,22 +399,8 @@ def test_a_step_the_check_passes_over_holds_no_firing():
     output finds nothing: heights of a real step over the apex against 200 levels and
     both directions."""
     tab = stepping.DOP853
-    p = core_rhs.new_params()
-    p[core_rhs.P_GRAVITY] = G
-    p[core_rhs.P_MASS] = 1.0
-    y0 = np.zeros(N_STATE)
-    y0[:6] = [0.0, 1.0, 0.0, 3.0, 12.0, 0.0]
     h = 2.0  # over the apex at 1.22 s
-    k = np.zeros((tab.n_total, N_STATE))
-    y1 = np.empty(N_STATE)
-    tmp = np.empty(N_STATE)
-    prob = core_flight.problem(y0, p)
-    method = core_flight.method_view(tab)
-    core_rhs.rhs(0.0, y0, prob, k[0])
-    stepping.rk_step(0.0, y0, h, method, k, prob, y1, tmp)
-    stepping.rk_dense_stages(0.0, y0, h, method, k, prob, tmp)
-    q = np.zeros((N_STATE, dense.MAX_DEGREE))
-    stepping.step_dense_coefficients(h, k, method, q)
+    y0, y1, k, q = _vacuum_step([0.0, 1.0, 0.0, 3.0, 12.0, 0.0], h)
     work = layout._work_view(np.zeros(layout._work_size(tab.n_total, 1)), tab.n_total, 1)
     passed = found = 0
     for level in np.linspace(-3.0, 10.0, 200):
