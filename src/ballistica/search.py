@@ -863,6 +863,11 @@ class AimProblem:
     yourself to solve the same geometry repeatedly.
     """
 
+    __slots__ = ("x", "y", "height", "speed", "tolerance", "azimuth", "spin", "_spin_vector",
+                 "force", "_rtol", "_atol", "_kernel_key", "_floor_y", "_flat_key",
+                 "max_total_steps", "max_evaluations", "_method", "_max_steps", "gravity",
+                 "vacuum", "_spent", "_depth", "_last", "_mine")
+
     def __init__(self, target: Sequence[QuantityLike], speed: QuantityLike | None = None,
                  body: Body | None = None, environment: Environment | None = None, *,
                  gravity: QuantityLike | None = None,
