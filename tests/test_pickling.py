@@ -56,22 +56,27 @@ def test_a_copy_is_still_immutable():
 
 def test_objects_pickled_by_another_process_hash_as_the_local_ones():
     """A process with another string-hash seed pickles a preset body (a Cd table, a lift
-    table, spin models), its drag table and spin models: unpickled here, each equals the
-    local object and hashes as it does (a hash carried over from the other process
-    would differ: the drag table's hash holds strings), so a dict or a set of them, or
-    the setup caches of fly and the solves, find them."""
+    table, spin models), its drag table and spin models, and two environments: unpickled
+    here, each equals the local object and hashes as it does (a hash carried over from
+    the other process would differ: the drag table's hash holds strings, an
+    environment's the hashes of None and of a class, which are addresses on Python
+    3.11), so a dict or a set of them, or the setup caches of fly and the solves, find
+    them."""
     import os
     import subprocess
     import sys
 
     code = ("import pickle, sys, ballistica as bl\n"
             "b = bl.presets.get('tennis-ball')\n"
-            "sys.stdout.buffer.write(pickle.dumps((b, b.drag, b.spin_drag, b.spin_decay)))\n")
+            "e = bl.Environment(earth_rotation=bl.EarthRotation('45 deg'))\n"
+            "sys.stdout.buffer.write(pickle.dumps((b, b.drag, b.spin_drag, b.spin_decay, e,\n"
+            "                                      bl.Environment())))\n")
     env = dict(os.environ, PYTHONHASHSEED="12345")
     blob = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                           check=True).stdout
     body = presets.get("tennis-ball")
-    local = (body, body.drag, body.spin_drag, body.spin_decay)
+    local = (body, body.drag, body.spin_drag, body.spin_decay,
+             bl.Environment(earth_rotation=EarthRotation("45 deg")), bl.Environment())
     for twin, obj in zip(pickle.loads(blob), local):
         assert twin == obj and hash(twin) == hash(obj), type(obj).__name__
         assert len({twin, obj}) == 1

@@ -10,6 +10,7 @@ relative to it.
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import field
 from typing import Any, NamedTuple
 
@@ -252,11 +253,23 @@ class Environment:
             if isinstance(wind, list):
                 self.wind = tuple(wind)
         self._si = tuple.__new__(EnvironmentSI, (g, None if air is None else air._si, w))
-        # the fields __eq__ compares, hashed once (floats only: the same in every process)
-        self._hash = hash((earth, self._si))
+        self._hash = self._hash_of()  # immutable: hashed once
 
     def __hash__(self) -> int:
         return self._hash
+
+    def _hash_of(self) -> int:
+        """The hash of the fields __eq__ compares (the Earth rotation and the SI values)."""
+        return hash((self.earth_rotation, self._si))
+
+    def __setstate__(self, state: list) -> None:
+        # pickle and copy restore the fields in order, then hash again: a hash from
+        # another process would differ (hash(None) and a class's hash are addresses on
+        # Python 3.11), so an unpickled environment would equal a local one but hash
+        # apart from it (values.reduce_slots does the same for the hand-written classes)
+        for f, value in zip(dataclasses.fields(self), state):
+            object.__setattr__(self, f.name, value)
+        object.__setattr__(self, "_hash", self._hash_of())
 
     @classmethod
     def vacuum(cls, gravity: QuantityLike = "9.80665 m/s^2") -> "Environment":

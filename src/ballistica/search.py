@@ -753,6 +753,9 @@ class _HashedKey:
     def __eq__(self, other: object) -> bool:
         return isinstance(other, _HashedKey) and other.key == self.key
 
+    def __reduce__(self) -> tuple:
+        return _HashedKey, (self.key,)  # hashed again where it is unpickled
+
 
 class _AimSetup(NamedTuple):
     """An AimProblem's arguments validated and lowered to SI (immutable: shared by the

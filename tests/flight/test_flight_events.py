@@ -15,6 +15,7 @@ import pytest
 import ballistica as bl
 from ballistica import Status
 from ballistica import lowering
+from ballistica.core import aero as core_aero
 from ballistica.core import dense
 from ballistica.core import layout
 from ballistica.core import flight as core_flight
@@ -437,3 +438,42 @@ def test_the_step_over_the_apex_builds_no_dense_output():
     attempts = raw.accepted + raw.rejected
     assert attempts >= 4
     assert raw.nfev == 2 + 12 * attempts + 3
+
+
+def test_the_domain_flags_cover_the_evaluations_made():
+    """A Cd(Re) table whose lowest Re is just under the one at the apex of a 60 deg
+    launch: with a ground event alone, the step over the apex builds no dense output,
+    and its stages stay inside the table (no domain flag, and extrapolation='error'
+    does not stop the flight); with an Apex event too, that step's dense stages are
+    evaluated to locate the apex, and one of them falls below the table (the flag is
+    raised, 'error' stops there).  The samples are the same bits either way: the flag
+    says whether the integration used a clamped Cd, not where the path went."""
+    p = core_rhs.new_params()
+    p[core_rhs.P_GRAVITY] = 9.81
+    p[core_rhs.P_MASS] = 0.057
+    p[core_rhs.P_AREA] = math.pi * 0.0335 ** 2
+    p[core_rhs.P_DIAMETER] = 0.067
+    p[core_rhs.P_DENSITY] = 1.225
+    p[core_rhs.P_VISCOSITY] = 1.81e-5
+    p[core_rhs.P_SOUND] = 343.0
+    p[core_rhs.P_DRAG_KIND] = core_aero.DRAG_TABLE_RE
+    p[core_rhs.P_DRAG_SCALE] = 1.0
+    table = np.array(bl.CdTable(reynolds=[42467.7, 1e5, 2e5, 1e6],
+                                cd=[0.5, 0.3, 0.2, 0.25]).core_table())
+    a = math.radians(60.0)
+    y0 = np.zeros(N_STATE)
+    y0[:6] = [0.0, 1.5, 0.0, 30 * math.cos(a), 30 * math.sin(a), 0.0]
+    runs = {}
+    for name, specs in (("ground", (bl.Ground(),)), ("apex", (bl.Ground(), bl.Apex()))):
+        for error in (False, True):
+            ctl = core_flight.controls(rtol=1e-6, atol=1e-6, table_error=error)
+            static, index = core_flight.pack(p, lowering.event_rows(specs), stepping.DOP853,
+                                             ctl, table=table)
+            runs[name, error] = core_flight.run_packed(static, index,
+                                                       layout.start_array(0.0, y0))
+    assert runs["ground", False].stats[layout.S_DOMAIN_FLAGS] == 0
+    assert runs["ground", True].status == Status.EVENT
+    assert runs["apex", False].stats[layout.S_DOMAIN_FLAGS] != 0
+    assert runs["apex", True].status == Status.TABLE_DOMAIN
+    a, b = runs["ground", False], runs["apex", False]
+    assert np.array_equal(a.t, b.t) and np.array_equal(a.y, b.y)

@@ -54,7 +54,10 @@ class Tableau(NamedTuple):
     E3: np.ndarray      #: (n_total,) second error weights (DOP853)
     P: np.ndarray       #: (n_total, MAX_DEGREE) dense-output matrix, zero padded
     degree: int         #: degree of the dense-output polynomial
-    coded: int = CODED_NONE  #: its written-out stage code in core.coded (CODED_*)
+    #: its written-out stage code in core.coded (CODED_*): the shipped tableaus only; a
+    #: tableau changed by hand (``_replace(A=...)``) must set CODED_NONE, or the code
+    #: written for the original weights runs
+    coded: int = CODED_NONE
 
     @property
     def adaptive(self) -> bool:
