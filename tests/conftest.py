@@ -55,6 +55,29 @@ def drag_params(gravity: float, k: float):
     return p
 
 
+
+def ball_table_params(gravity: float = 9.81):
+    """Core parameters (core.rhs layout) of a 57 g ball 67 mm across whose drag is a
+    Cd(Re) table (core.aero.DRAG_TABLE_RE, scale 1; the table goes in the packed
+    problem) in fixed air: rho 1.225 kg/m^3, mu 1.81e-5 Pa s, c 343 m/s."""
+    import math
+
+    from ballistica.core import aero
+    from ballistica.core import rhs as core_rhs
+
+    p = core_rhs.new_params()
+    p[core_rhs.P_GRAVITY] = gravity
+    p[core_rhs.P_MASS] = 0.057
+    p[core_rhs.P_AREA] = math.pi * 0.0335 ** 2
+    p[core_rhs.P_DIAMETER] = 0.067
+    p[core_rhs.P_DENSITY] = 1.225
+    p[core_rhs.P_VISCOSITY] = 1.81e-5
+    p[core_rhs.P_SOUND] = 343.0
+    p[core_rhs.P_DRAG_KIND] = aero.DRAG_TABLE_RE
+    p[core_rhs.P_DRAG_SCALE] = 1.0
+    p[core_rhs.P_AIR_KIND] = core_rhs.AIR_FIXED
+    return p
+
 def scipy_flat_angle(mass: float, cd: float, diameter: float, rho: float, gravity: float,
                      speed: float, height: float, distance: float, target_height: float) -> float:
     """The flat launch angle [rad] through (distance, target_height) of a ball with

@@ -23,13 +23,13 @@ import pytest
 
 import ballistica as bl
 from ballistica import lowering
-from ballistica.core import aero, coded, dense, lift
+from ballistica.core import coded, dense, lift
 from ballistica.core import flight as core_flight
 from ballistica.core import layout as lay
 from ballistica.core import rhs as core_rhs
 from ballistica.core import stepping
 from ballistica.core.stepping import DOP853, DOPRI5, RK4
-from conftest import drag_params
+from conftest import ball_table_params, drag_params
 
 REPO = Path(__file__).resolve().parents[2]
 METHODS = [DOP853, DOPRI5, RK4]
@@ -86,16 +86,7 @@ def test_every_method_has_its_code_and_the_index_carries_it():
 
 def _table_params():
     model = bl.CdTable(reynolds=[1e4, 5e4, 1e5, 2e5, 1e6], cd=[0.5, 0.48, 0.3, 0.2, 0.25])
-    p = drag_params(9.81, 0.0)
-    p[core_rhs.P_MASS] = 0.057
-    p[core_rhs.P_AREA] = np.pi * 0.0335 ** 2
-    p[core_rhs.P_DIAMETER] = 0.067
-    p[core_rhs.P_DENSITY] = 1.225
-    p[core_rhs.P_VISCOSITY] = 1.81e-5
-    p[core_rhs.P_SOUND] = 343.0
-    p[core_rhs.P_DRAG_KIND] = aero.DRAG_TABLE_RE
-    p[core_rhs.P_DRAG_SCALE] = 1.0
-    return p, np.array(model.core_table())
+    return ball_table_params(9.81), np.array(model.core_table())
 
 
 def _problems():

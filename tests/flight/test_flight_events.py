@@ -15,7 +15,6 @@ import pytest
 import ballistica as bl
 from ballistica import Status
 from ballistica import lowering
-from ballistica.core import aero as core_aero
 from ballistica.core import dense
 from ballistica.core import layout
 from ballistica.core import flight as core_flight
@@ -23,7 +22,7 @@ from ballistica.core import events as core_events
 from ballistica.core import rhs as core_rhs
 from ballistica.core import stepping
 from ballistica.core.layout import N_STATE
-from conftest import NM
+from conftest import NM, ball_table_params
 
 G = 9.81
 VACUUM = bl.Environment.vacuum(gravity=f"{G} m/s^2")
@@ -448,16 +447,7 @@ def test_the_domain_flags_cover_the_evaluations_made():
     evaluated to locate the apex, and one of them falls below the table (the flag is
     raised, 'error' stops there).  The samples are the same bits either way: the flag
     says whether the integration used a clamped Cd, not where the path went."""
-    p = core_rhs.new_params()
-    p[core_rhs.P_GRAVITY] = 9.81
-    p[core_rhs.P_MASS] = 0.057
-    p[core_rhs.P_AREA] = math.pi * 0.0335 ** 2
-    p[core_rhs.P_DIAMETER] = 0.067
-    p[core_rhs.P_DENSITY] = 1.225
-    p[core_rhs.P_VISCOSITY] = 1.81e-5
-    p[core_rhs.P_SOUND] = 343.0
-    p[core_rhs.P_DRAG_KIND] = core_aero.DRAG_TABLE_RE
-    p[core_rhs.P_DRAG_SCALE] = 1.0
+    p = ball_table_params(9.81)
     table = np.array(bl.CdTable(reynolds=[42467.7, 1e5, 2e5, 1e6],
                                 cd=[0.5, 0.3, 0.2, 0.25]).core_table())
     a = math.radians(60.0)
