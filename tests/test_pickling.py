@@ -80,3 +80,24 @@ def test_objects_pickled_by_another_process_hash_as_the_local_ones():
     for twin, obj in zip(pickle.loads(blob), local):
         assert twin == obj and hash(twin) == hash(obj), type(obj).__name__
         assert len({twin, obj}) == 1
+
+
+@pytest.mark.parametrize("body", [None, "tennis-ball"])
+def test_a_solved_aim_problem_pickles_and_solves_the_same(body):
+    """An AimProblem that has solved keeps workspaces whose result, counter and setting
+    slots are views of one scratch array the compiled search writes: a copy that
+    unpickled them as separate arrays would read the flat solution's flight time and
+    impact from the lofted search's stale slots.  Every twin (pickle, copy, deepcopy,
+    and a pickled workspace on its own) solves to the original's answers."""
+    from ballistica.search import AimProblem
+
+    problem = AimProblem(("30 m", "1 m"), "30 m/s", None if body is None else presets.get(body))
+    ref = problem.angles()
+    assert ref[0].flight_time.m_as("s") < ref[1].flight_time.m_as("s") / 2  # flat, lofted
+    for twin in _roundtrips(problem):
+        assert twin.angles() == ref
+    k = problem._last
+    twin_k = pickle.loads(pickle.dumps(k))
+    twin_k.arrays[2][:] = 0.0  # the unpickled scratch array: its views see the write
+    assert not twin_k.result.any() and not twin_k.counters.any()
+    assert (twin_k.crossings, twin_k.budget) == (k.crossings, k.budget)

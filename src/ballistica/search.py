@@ -634,6 +634,14 @@ def _reset_flat_solution(ftol, max_evaluations, max_total_steps, speed, toleranc
     return _flat_solution(speed, tolerance, static, index, scratch, iout)
 
 
+def _rebuilt_workspace(arrays: lowering.AimArrays, crossings: int,
+                       budget: tuple[float, float, float]) -> "Workspace":
+    """A :class:`Workspace` on ``arrays`` (its views made afresh), as it was pickled."""
+    k = Workspace(arrays)
+    k.crossings, k.budget = crossings, budget
+    return k
+
+
 class Workspace:
     """The buffers of one geometry's searches and named views of them."""
 
@@ -652,6 +660,13 @@ class Workspace:
                                        int(index[lay.I_EVENT_CAPACITY]), False).t
         self.crossings = 0  #: calls into compiled code (a work measure for tests)
         self.budget = (0.0, 0.0, 0.0)  #: (ftol, flights, steps) of the search begun last
+
+    def __reduce__(self) -> tuple:
+        # result, counters, settings and the time row are views of the scratch array:
+        # pickled one by one they would come back as copies that the compiled code never
+        # writes, so the workspace is rebuilt on its unpickled arrays instead
+        return _rebuilt_workspace, (lowering.AimArrays(*self.arrays), self.crossings,
+                                    self.budget)
 
     def reset(self, ftol: float, max_evaluations: float, max_total_steps: float) -> None:
         """Start a new search: ``max_evaluations`` flights and ``max_total_steps``
@@ -909,6 +924,17 @@ class AimProblem:
         self._depth = 0        # nesting of public solve calls (the budget is per outer call)
         self._last: Workspace | None = None
         self._mine: dict[tuple, Workspace] = {}  # workspaces this problem has used
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the workspaces are scratch, shared with this thread's other problems of the same
+        # geometry: a copy or an unpickled problem finds (or builds) its own on first use
+        state = {name: getattr(self, name) for name in AimProblem.__slots__}
+        state.update(_spent=0, _depth=0, _last=None, _mine={})
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        for name, value in state.items():
+            setattr(self, name, value)
 
     # --- workspace plumbing -----------------------------------------------------------
     def _kernel(self, floor: float, distance: float | None = None, *,

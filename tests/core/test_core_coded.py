@@ -84,6 +84,28 @@ def test_every_method_has_its_code_and_the_index_carries_it():
         assert core_flight.method_view(tab._replace(coded=stepping.CODED_NONE)).coded == 0
 
 
+@pytest.mark.parametrize("tab", METHODS, ids=IDS)
+def test_a_tableau_changed_by_hand_runs_its_own_weights(tab):
+    """A tableau whose weights were changed with ``_replace`` keeps its ``coded`` field,
+    but the packed problem runs the generic loops over its own weights (the written-out
+    code would run the shipped ones): its flight is that of the same tableau marked
+    CODED_NONE, bit for bit, and differs from the shipped method's.  Copies of the
+    shipped weights keep the written-out code."""
+    same = tab._replace(A=tab.A.copy(), B=tab.B.copy())
+    assert core_flight.method_view(same).coded == tab.coded
+    B = tab.B.copy()
+    B[0] += 1e-3  # no longer consistent: a visibly different step
+    changed = tab._replace(B=B)
+    assert changed.coded == tab.coded and core_flight.method_view(changed).coded == 0
+    p, y0 = drag_params(9.81, 0.02), np.array([0.0, 2.0, 0.0, 30.0, 5.0, 0.0])
+    ground = np.array(lowering.event_rows((bl.Ground(),)))
+    flights = [core_flight.run(y0, p, ground, t) for t in
+               (changed, changed._replace(coded=stepping.CODED_NONE), tab)]
+    assert all(f.status == 0 for f in flights)
+    np.testing.assert_array_equal(flights[0].y, flights[1].y)
+    assert abs(flights[0].y[-1, 0] - flights[2].y[-1, 0]) > 1e-6
+
+
 def _table_params():
     model = bl.CdTable(reynolds=[1e4, 5e4, 1e5, 2e5, 1e6], cd=[0.5, 0.48, 0.3, 0.2, 0.25])
     return ball_table_params(9.81), np.array(model.core_table())

@@ -55,8 +55,8 @@ class Tableau(NamedTuple):
     P: np.ndarray       #: (n_total, MAX_DEGREE) dense-output matrix, zero padded
     degree: int         #: degree of the dense-output polynomial
     #: its written-out stage code in core.coded (CODED_*): the shipped tableaus only; a
-    #: tableau changed by hand (``_replace(A=...)``) must set CODED_NONE, or the code
-    #: written for the original weights runs
+    #: tableau changed by hand (``_replace(A=...)``) keeps the field, but :meth:`packed`
+    #: hands the driver CODED_NONE unless the weights are still the shipped ones
     coded: int = CODED_NONE
 
     @property
@@ -67,11 +67,22 @@ class Tableau(NamedTuple):
         """The tableau as one flat float array and one int array, the form the
         compiled driver takes (fewer arguments to type-check on every call): the
         concatenation A (row-major), C, B, E5, E3, P (row-major), and the ints
-        [n_stages, n_total, error_kind, error_order, degree, order, coded]."""
+        [n_stages, n_total, error_kind, error_order, degree, order, coded].  ``coded``
+        is handed on as CODED_NONE (the generic loops over the packed weights) when this
+        tableau's weights or shape are not those its written-out code was made for."""
         flat = np.concatenate([self.A.ravel(), self.C, self.B, self.E5, self.E3, self.P.ravel()])
+        coded = self.coded
+        if coded != CODED_NONE:
+            shipped = _SHIPPED.get(coded)
+            if shipped is None or shipped[1] != self._shape() \
+                    or not np.array_equal(shipped[0], flat):
+                coded = CODED_NONE
         meta = np.array([self.n_stages, self.n_total, self.error_kind, self.error_order,
-                         self.degree, self.order, self.coded], dtype=np.int64)
+                         self.degree, self.order, coded], dtype=np.int64)
         return flat, meta
+
+    def _shape(self) -> tuple[int, ...]:
+        return (self.n_stages, self.n_total, self.error_kind, self.degree)
 
 
 def _pad(p: np.ndarray) -> np.ndarray:
@@ -98,6 +109,9 @@ RK4 = Tableau("rk4", 4, 0, 4, 5, ERROR_NONE, tb.RK4_A, tb.RK4_C, tb.RK4_B, np.ze
               np.zeros(5), _pad(hermite_dense_matrix(tb.RK4_B)), 3, CODED_RK4)
 
 METHODS = {m.name: m for m in (DOPRI5, DOP853, RK4)}
+#: coded -> (packed weights, shape) of the shipped tableau its written-out code is for
+_SHIPPED: dict[int, tuple[np.ndarray, tuple[int, ...]]] = {
+    m.coded: (m._replace(coded=CODED_NONE).packed()[0], m._shape()) for m in METHODS.values()}
 
 
 @kernel
