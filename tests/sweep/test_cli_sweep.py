@@ -26,6 +26,22 @@ def _run(capsys, *args):
      "fit in memory"),
     (["tennis-serve", "--vary", "theta=0:95:5deg"], "sweep row 19"),
     (["tennis-serve", "--vary", "theta=0:10:5deg", "--out", "x.txt"], "--out"),
+    # units read by the one string grammar (no tokenizer or arithmetic errors escape)
+    (["tennis-serve", "--vary", "v=20,30 (m/s"], "'(' is never closed"),
+    (["tennis-serve", "--vary", "v=20,30 m/s)"], "unmatched ')'"),
+    (["tennis-serve", "--vary", "v=20,30 m/s/0"], "division by zero"),
+    (["tennis-serve", "--vary", "theta=0:1:1 deg**(1/0)"], "division by zero"),
+    (["tennis-serve", "--vary", "theta=0:1:1 deg**1e308"], "an exponent is at most"),
+    (["tennis-serve", "--vary", "v=20,30 m/s" + " *s/s" * 3000], "longer than"),
+    (["tennis-serve", "--monte-carlo", "10", "--spread", "v=normal:0.5 m/s/0"],
+     "--spread v"),
+    # spans that overflow, a reversed range whose (STOP - START) * STEP underflows
+    (["tennis-serve", "--vary", "theta=0:1e300:1e-10deg"], "more than 1e308"),
+    (["tennis-serve", "--vary", "theta=1e308:-1e308:-1e306deg"], "overflow"),
+    (["tennis-serve", "--vary", "theta=1e-200:0:1e-200deg"], "toward STOP"),
+    # a width whose draws would overflow: refused before them (and no warning lines)
+    (["tennis-serve", "--monte-carlo", "10", "--spread", "v=normal:1e308km/s", "--seed", "1"],
+     "--spread v: got 'v=normal:1e308km/s'"),
 ])
 def test_bad_specs_are_one_line_and_exit_2(capsys, args, needle):
     code, out, err = _run(capsys, *args)
@@ -109,3 +125,40 @@ def test_progress_bar_only_on_a_terminal_and_after_a_second():
     assert fresh._bar is not None
     assert fresh._bar.tasks[0].completed == 7 and fresh._bar.tasks[0].total == 10
     fresh.close()
+
+
+def test_an_output_that_cannot_be_written_is_refused_before_the_flights(capsys, tmp_path,
+                                                                         monkeypatch):
+    """--out into a directory that takes no new files (or onto a directory) is one line
+    naming --out before any flight is flown; an OS error while writing names --out too."""
+    import os
+
+    from ballistica import sweep as sw
+
+    flown = []
+    real_run = sw.run
+    monkeypatch.setattr(sw, "run", lambda *a, **k: flown.append(1) or real_run(*a, **k))
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK):  # root writes anyway: a directory stands in
+            target = tmp_path / "a-directory.csv"
+            target.mkdir()
+        else:
+            target = locked / "sub" / "x.csv"
+        code, out, err = _run(capsys, "tennis-serve", "--vary", "theta=0:10:5deg",
+                              "--out", str(target))
+    finally:
+        locked.chmod(0o700)
+    assert code == 2 and err.count("\n") == 1 and err.startswith("ballistica: error: --out")
+    assert not flown
+
+    def fail(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("ballistica.io.frames._write", fail)
+    code, out, err = _run(capsys, "tennis-serve", "--vary", "theta=0:10:5deg",
+                          "--out", str(tmp_path / "ok.csv"))
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith("ballistica: error: --out") and "No space left" in err

@@ -8,7 +8,7 @@ import pytest
 from ballistica import scenario as scen
 from ballistica.errors import InputError
 from ballistica.sweep import SweepSpec, parse_spread, parse_vary
-from ballistica.sweep.spec import MAX_ROWS
+from ballistica.sweep.spec import MAX_ROWS, Axis, Spread
 
 
 def test_range_includes_stop_and_lands_on_it():
@@ -127,3 +127,66 @@ def test_spread_width_converted_to_the_axis_unit(serve):
     assert bound.units["v"] == "mph"
     assert bound.widths[0] == pytest.approx(1 / 0.44704, rel=1e-15)
     np.testing.assert_array_equal(bound.axis_values[0], [20.0, 30.0])
+
+
+@pytest.mark.parametrize("make, field", [
+    (lambda: Spread("v", "Normal", 0.5, "m/s"), "--spread v"),
+    (lambda: Spread("v", "cauchy", 0.5, "m/s"), "--spread v"),
+    (lambda: Spread("v", "normal", -1.0, "m/s"), "--spread v"),
+    (lambda: Spread("v", "normal", float("nan"), "m/s"), "--spread v"),
+    (lambda: Spread("v", "normal", 0.5, "m/s)"), "--spread v"),
+    (lambda: Spread("1v", "normal", 0.5, "m/s"), "--spread 1v"),
+    (lambda: Axis("theta", (), "deg"), "--vary theta"),
+    (lambda: Axis("theta", (1.0, float("inf")), "deg"), "--vary theta"),
+    (lambda: Axis("theta", [1.0, 2.0], "deg"), "--vary theta"),
+    (lambda: Axis("theta", (1.0,), "deg**(1/0)"), "--vary theta"),
+])
+def test_axes_and_spreads_built_in_python_are_checked(make, field):
+    """What parse_vary and parse_spread guarantee holds for objects built directly: an
+    unknown kind is not drawn as a uniform spread, an empty axis is not an IndexError."""
+    with pytest.raises(InputError) as info:
+        make()
+    assert info.value.field == field
+
+
+def test_a_single_option_string_is_one_option():
+    assert SweepSpec.parse(vary="theta=0:2:1deg") == SweepSpec.parse(vary=["theta=0:2:1deg"])
+    one = SweepSpec.parse(spread="v=normal:1m/s", samples=2, seed=0)
+    assert one.spreads == (parse_spread("v=normal:1m/s"),)
+
+
+def test_a_spread_in_degc_on_a_temperature_offset_is_a_difference():
+    """'1 degC' of spread on a parameter that is a temperature difference (5 delta_degC)
+    is 1 K of it: the column keeps the parameter's unit."""
+    text = """
+name = "warm"
+[parameters]
+dT = "5 delta_degC"
+[launch]
+speed = "30 m/s"
+angle = "10 deg"
+[body]
+mass = "57 g"
+diameter = "6.7 cm"
+drag = 0.5
+[environment]
+air = { temperature_offset = "dT" }
+[[stop]]
+ground = {}
+"""
+    sc = scen.loads(text)
+    own = f"{sc.parameters['dT'].units:~}"  # the parameter's unit, as a column shows it
+    for unit, column in (("degC", own), ("K", "K"), ("delta_degC", "delta_degC")):
+        bound = SweepSpec.parse(spread=[f"dT=normal:1{unit}"], samples=3,
+                                seed=1).bind(sc.parameters)
+        assert bound.units["dT"] == column
+        assert bound.widths == (1.0,)
+        assert bound.nominal == {"dT": pytest.approx(5.0, rel=1e-15)}
+
+
+def test_a_scenario_that_is_not_one_is_an_input_error():
+    from ballistica import sweep
+
+    with pytest.raises(InputError) as info:
+        sweep.run(None, SweepSpec.parse(vary=["theta=0:2:1deg"]))
+    assert info.value.field == "scenario"

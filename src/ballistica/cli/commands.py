@@ -709,11 +709,16 @@ def sweep(scenario: str = typer.Argument(..., help="A scenario .toml file or a b
     dispersion ellipse of the end points; --out writes every flight."""
     from .. import sweep as sw
 
+    from ..io.frames import check_writable
+
     if out is not None:
         from ..io.frames import TABLE_FORMATS
 
         if out.suffix.lower() not in TABLE_FORMATS:
             raise InputError("--out", str(out), "a file ending in .parquet or .csv")
+        check_writable(out, "--out")  # before the flights, not after them
+    if plot is not None:
+        check_writable(plot, "--plot")
     spec = sw.SweepSpec.parse(vary, spread, monte_carlo, seed)
     progress = _DelayedProgress(f"sweep: {spec.n_rows} flights")
     try:
@@ -725,7 +730,7 @@ def sweep(scenario: str = typer.Argument(..., help="A scenario .toml file or a b
     by_point = (result.summary_by_grid_point()
                 if spec.samples and spec.n_grid > 1 else None)
     if out is not None:
-        result.write(out)
+        result.write(out, "--out")
     if plot is not None:
         _plot_sweep(result, plot)
     if json_out:

@@ -12,6 +12,7 @@ pandas and pyarrow are optional dependencies, imported here on first use.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -19,7 +20,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["to_dataframe", "write_table", "read_table", "TABLE_FORMATS"]
+__all__ = ["to_dataframe", "write_table", "read_table", "check_writable", "TABLE_FORMATS"]
 
 TABLE_FORMATS = (".parquet", ".csv")
 _KEY = b"ballistica"
@@ -56,10 +57,40 @@ def _format(path: Path) -> str:
     return suffix
 
 
-def write_table(df: Any, path: str | Path) -> Path:
-    """Write a DataFrame made by :func:`to_dataframe` as Parquet or CSV (by suffix)."""
+def check_writable(path: str | Path, field: str = "path") -> Path:
+    """Refuse, before any work, an output ``path`` that cannot be written: a directory,
+    an existing file without write permission, or a place whose nearest existing
+    directory cannot take new entries (missing directories below it are made when
+    the file is written).  InputError names ``field``."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(field, str(path), "a file path", "it is a directory")
+    if path.exists():
+        if not os.access(path, os.W_OK):
+            raise InputError(field, str(path), "a file you may write", "permission denied")
+        return path
+    parent = path.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(field, str(path), "a file in a directory you may write",
+                         f"{parent} cannot take new files")
+    return path
+
+
+def write_table(df: Any, path: str | Path, field: str = "path") -> Path:
+    """Write a DataFrame made by :func:`to_dataframe` as Parquet or CSV (by suffix);
+    an OS error (no space, a read-only file system) is an InputError naming ``field``."""
     path = Path(path)
     suffix = _format(path)
+    try:
+        return _write(df, path, suffix)
+    except OSError as exc:
+        raise InputError(field, str(path), "a file that can be written",
+                         exc.strerror or str(exc)) from None
+
+
+def _write(df: Any, path: Path, suffix: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     if suffix == ".csv":
         df.to_csv(path, index=False, float_format="%.17g")

@@ -257,6 +257,8 @@ def plan(scenario: Scenario | str | Path, spec: SweepSpec,
     ``overrides`` set other parameters first, as ``ballistica run --set`` does."""
     if not isinstance(spec, SweepSpec):
         raise InputError("spec", spec, "a SweepSpec (e.g. SweepSpec.parse(vary=['theta=0:60:1deg']))")
+    if not isinstance(scenario, (Scenario, str, Path)):
+        raise InputError("scenario", scenario, "a Scenario, a scenario file or a built-in name")
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario, dict(overrides or {}))
     elif overrides:

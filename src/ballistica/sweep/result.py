@@ -49,11 +49,12 @@ class SweepResult:
 
         return to_dataframe(self.table, self.units, self.metadata)
 
-    def write(self, path: str | Path) -> Path:
-        """Write the table as Parquet (``.parquet``) or CSV (``.csv``)."""
+    def write(self, path: str | Path, field: str = "path") -> Path:
+        """Write the table as Parquet (``.parquet``) or CSV (``.csv``); an error names
+        ``field``."""
         from ..io.frames import write_table
 
-        return write_table(self.to_dataframe(), path)
+        return write_table(self.to_dataframe(), path, field)
 
     def scene_columns(self) -> dict[str, str]:
         """Scene object name -> its success column (``net`` -> ``net_clears``)."""

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
@@ -32,6 +33,8 @@ import numpy as np
 import pint
 
 from ..errors import InputError
+from ..expressions import ExpressionError, evaluate
+from ..limits import MAX_MAGNITUDE
 from ..units import Q_, format_quantity
 
 __all__ = ["Axis", "Spread", "SweepSpec", "parse_vary", "parse_spread", "MAX_ROWS",
@@ -54,6 +57,18 @@ class Axis:
     unit: str
     text: str = field(default="", compare=False)
 
+    def __post_init__(self) -> None:
+        # an Axis built in Python is held to what parse_vary guarantees
+        _check_name(self.name, self.field)
+        if not isinstance(self.values, tuple) or not self.values:
+            raise InputError(self.field, self.values, "a tuple of at least one value")
+        if len(self.values) > MAX_AXIS_POINTS:
+            raise InputError(self.field, f"{len(self.values)} values",
+                             f"at most {MAX_AXIS_POINTS} values on one axis")
+        if not all(_is_finite_real(v) for v in self.values):
+            raise InputError(self.field, self.values, "finite numbers")
+        _check_unit_text(self.unit, self.field)
+
     @property
     def field(self) -> str:
         return f"--vary {self.name}"
@@ -73,6 +88,15 @@ class Spread:
     unit: str
     text: str = field(default="", compare=False)
 
+    def __post_init__(self) -> None:
+        # a Spread built in Python is held to what parse_spread guarantees
+        _check_name(self.name, self.field)
+        if self.kind not in SPREAD_KINDS:
+            raise InputError(self.field, self.kind, "one of " + ", ".join(SPREAD_KINDS))
+        if not _is_finite_real(self.width) or self.width < 0.0:
+            raise InputError(self.field, self.width, "a finite width >= 0")
+        _check_unit_text(self.unit, self.field)
+
     @property
     def field(self) -> str:
         return f"--spread {self.name}"
@@ -80,6 +104,22 @@ class Spread:
     def describe(self) -> str:
         what = "sd" if self.kind == "normal" else "+-"
         return f"{self.name}: {self.kind} {what} {self.width:g} {self.unit}".rstrip()
+
+
+def _is_finite_real(v: Any) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) \
+        and math.isfinite(v)
+
+
+def _check_name(name: Any, field_: str) -> None:
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise InputError(field_, name, "a scenario parameter's name (letters, digits, _)")
+
+
+def _check_unit_text(unit: Any, field_: str) -> None:
+    if not isinstance(unit, str):
+        raise InputError(field_, unit, "a unit as a string ('' for none)")
+    _unit(unit, field_, unit, "a unit such as 'deg' or 'm/s'")
 
 
 def _split_name(text: str, option: str, example: str) -> tuple[str, str]:
@@ -106,10 +146,16 @@ def _unit(unit: str, field_: str, text: str, allowed: str) -> str:
     """``unit`` checked as a pint unit expression ('' is allowed: no unit)."""
     if not unit:
         return ""
+    # through the one string grammar first (bounded: unbalanced brackets, a division by
+    # zero, an exponent tower, a very long text are refused there), then pint's reading
+    # of the same text, which the sweep uses for its columns
+    try:
+        evaluate("1 " + unit)
+    except ExpressionError as exc:
+        raise InputError(field_, text, allowed, f"unit {unit!r}: {exc.problem}") from None
     try:
         Q_(1.0, unit)
-    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, AttributeError,
-            TypeError, ValueError, SyntaxError, AssertionError):
+    except Exception:  # noqa: BLE001 - any failure of pint's reading is a bad unit
         raise InputError(field_, text, allowed, f"unknown unit {unit!r}") from None
     return unit
 
@@ -149,15 +195,23 @@ def parse_vary(text: str) -> Axis:
                            _VARY_ALLOWED) for v, u in numbers]
     if ":" in rest:
         start, stop, step = magnitudes
-        if step == 0.0 or (stop - start) * step < 0.0:
+        # signs compared, not (STOP - START) * STEP, whose product can underflow to -0.0
+        if step == 0.0 or (stop > start and step < 0.0) or (stop < start and step > 0.0):
             raise InputError(field_, text, _VARY_ALLOWED,
                              "STEP must be nonzero and go from START toward STOP")
         span = (stop - start) / step
-        if span + 1 > MAX_AXIS_POINTS:
+        if not math.isfinite(span):  # STOP - START overflowed (START, STOP near 1e308)
+            span = stop / step - start / step
+        if not span + 1 <= MAX_AXIS_POINTS:  # also an infinite span (STOP - START overflows)
+            count = f"{math.floor(span + _STEP_SLACK) + 1:.4g}" if math.isfinite(span) \
+                else "more than 1e308"
             raise InputError(field_, text, f"at most {MAX_AXIS_POINTS} values on one axis",
-                             f"this axis has {math.floor(span + _STEP_SLACK) + 1:.4g}")
+                             f"this axis has {count}")
         count = math.floor(span + _STEP_SLACK) + 1
-        values = start + step * np.arange(count, dtype=float)
+        with np.errstate(over="ignore", invalid="ignore"):
+            values = start + step * np.arange(count, dtype=float)
+        if not np.all(np.isfinite(values)):
+            raise InputError(field_, text, _VARY_ALLOWED, "the values overflow (beyond 1e308)")
         if abs(span - round(span)) <= _STEP_SLACK:
             values[-1] = stop  # land exactly on STOP
         magnitudes = values.tolist()
@@ -234,7 +288,10 @@ class SweepSpec:
     @classmethod
     def parse(cls, vary: Sequence[str] = (), spread: Sequence[str] = (), samples: int = 0,
               seed: int | None = None) -> "SweepSpec":
-        """From the command-line strings."""
+        """From the command-line strings (``vary`` and ``spread``: sequences of them, or
+        one string for a single option)."""
+        vary = (vary,) if isinstance(vary, str) else vary
+        spread = (spread,) if isinstance(spread, str) else spread
         return cls(tuple(parse_vary(v) for v in vary), tuple(parse_spread(s) for s in spread),
                    samples, seed)
 
@@ -299,13 +356,32 @@ class BoundSpec:
         widths = []
         for s in spec.spreads:
             q0 = _parameter(parameters, s.name, s.field, s.text, listing)
-            unit = units.get(s.name) or (s.unit if s.unit and _multiplicative(q0) else _unit_text(q0))
+            # the spread's unit names the column only where both it and the parameter are
+            # multiplicative ('1 degC' of spread on a temperature offset is 1 K of it)
+            unit = units.get(s.name) or (s.unit if s.unit and _multiplicative(q0)
+                                         and _multiplicative(Q_(1.0, s.unit))
+                                         else _unit_text(q0))
             _check_dimension(s.unit, q0, s.field, s.text)
             units.setdefault(s.name, unit)
             if s.name not in nominal and s.name not in {a.name for a in spec.axes}:
                 nominal[s.name] = float(q0.m_as(unit))
-            widths.append(_width_in(s, units[s.name], q0))
+            widths.append(_bounded_width(s, units[s.name]))
         return cls(spec, units, tuple(axis_values), nominal, tuple(widths))
+
+
+def _bounded_width(s: Spread, unit: str) -> float:
+    """The spread's width in the column's ``unit``, refused when it is beyond the
+    magnitudes every input is held to (limits.MAX_MAGNITUDE in SI): the draws would
+    overflow before the scenario could refuse them."""
+    width = _width_in(s, unit)
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        si = abs(float(Q_(width, _delta(unit) or "dimensionless").to_base_units().magnitude)) \
+            if unit else abs(width)
+    if not (math.isfinite(width) and si <= MAX_MAGNITUDE):
+        raise InputError(s.field, s.text or s.width, f"a width of at most {MAX_MAGNITUDE:g} "
+                                                     "in SI units")
+    return width
 
 
 def _parameter(parameters: Mapping[str, Any], name: str, field_: str, text: str,
@@ -344,7 +420,14 @@ def _angle(q: pint.Quantity) -> bool:
     return any(ureg.get_root_units(name)[1] == ureg.Unit("radian") for name in q._units)
 
 
-def _width_in(s: Spread, unit: str, q0: pint.Quantity) -> float:
+def _width_in(s: Spread, unit: str) -> float:
+    """The spread's width in ``unit`` (inf when it overflows there: no warning)."""
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _converted_width(s, unit)
+
+
+def _converted_width(s: Spread, unit: str) -> float:
     if not s.unit or s.unit == unit:
         return s.width
     u = Q_(1.0, s.unit)
