@@ -190,3 +190,23 @@ def test_a_scenario_that_is_not_one_is_an_input_error():
     with pytest.raises(InputError) as info:
         sweep.run(None, SweepSpec.parse(vary=["theta=0:2:1deg"]))
     assert info.value.field == "scenario"
+
+
+def test_too_many_rows_are_refused_before_the_axes_are_built(monkeypatch):
+    """Two axes of 10^7 values (10^14 rows): refused from their sizes alone, without
+    building the 10^7-value tuples (which took 1.5 GB and 6 s)."""
+    from ballistica.sweep import spec as spec_module
+
+    built = []
+    real = spec_module.Axis.__post_init__
+    monkeypatch.setattr(spec_module.Axis, "__post_init__",
+                        lambda self: built.append(self.name) or real(self))
+    with pytest.raises(InputError) as info:
+        SweepSpec.parse(vary=["theta=0:9999999:1deg", "v=0:9999999:1m/s"])
+    assert info.value.field == "--vary" and "10000000 x 10000000" in str(info.value)
+    assert built == []
+    with pytest.raises(InputError) as info:
+        SweepSpec.parse(vary=["theta=0:999:1deg"], spread=["v=normal:1m/s"], samples=10**7)
+    assert info.value.field == "--monte-carlo" and built == []
+    assert len(SweepSpec.parse(vary=["theta=0:999:1deg"]).axes[0]) == 1000
+    assert built == ["theta"]

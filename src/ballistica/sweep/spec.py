@@ -27,7 +27,7 @@ import math
 import re
 import warnings
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 import pint
@@ -176,6 +176,13 @@ _VARY_ALLOWED = ("START:STOP:STEP or V1,V2,... with a unit, e.g. theta=0:60:0.5d
 
 def parse_vary(text: str) -> Axis:
     """``"theta=0:60:0.5deg"`` -> Axis('theta', (0.0, 0.5, ..., 60.0), 'deg')."""
+    return _vary_plan(text)[1]()
+
+
+def _vary_plan(text: str) -> tuple[int, Callable[[], Axis]]:
+    """(the number of values of the axis ``text``, a function that builds it): the
+    size is known, and checked against the sweep's row limit, before an axis of
+    millions of values is made."""
     name, rest = _split_name(text, "--vary", "theta=0:60:0.5deg")
     field_ = f"--vary {name}"
     if ":" in rest:
@@ -208,18 +215,23 @@ def parse_vary(text: str) -> Axis:
             raise InputError(field_, text, f"at most {MAX_AXIS_POINTS} values on one axis",
                              f"this axis has {count}")
         count = math.floor(span + _STEP_SLACK) + 1
-        with np.errstate(over="ignore", invalid="ignore"):
-            values = start + step * np.arange(count, dtype=float)
-        if not np.all(np.isfinite(values)):
-            raise InputError(field_, text, _VARY_ALLOWED, "the values overflow (beyond 1e308)")
-        if abs(span - round(span)) <= _STEP_SLACK:
-            values[-1] = stop  # land exactly on STOP
-        magnitudes = values.tolist()
-    elif len(magnitudes) > MAX_AXIS_POINTS:
+
+        def build() -> Axis:
+            with np.errstate(over="ignore", invalid="ignore"):
+                values = start + step * np.arange(count, dtype=float)
+            if not np.all(np.isfinite(values)):
+                raise InputError(field_, text, _VARY_ALLOWED,
+                                 "the values overflow (beyond 1e308)")
+            if abs(span - round(span)) <= _STEP_SLACK:
+                values[-1] = stop  # land exactly on STOP
+            return Axis(name, tuple(values.tolist()), unit, text)
+
+        return count, build
+    if len(magnitudes) > MAX_AXIS_POINTS:
         raise InputError(field_, text, f"at most {MAX_AXIS_POINTS} values on one axis")
     if len(set(magnitudes)) != len(magnitudes):
         raise InputError(field_, text, _VARY_ALLOWED, "a value is listed twice")
-    return Axis(name, tuple(float(v) for v in magnitudes), unit, text)
+    return len(magnitudes), lambda: Axis(name, tuple(float(v) for v in magnitudes), unit, text)
 
 
 _SPREAD_ALLOWED = "normal:SD or uniform:HALF_WIDTH with a unit, e.g. v=normal:0.5m/s"
@@ -239,6 +251,18 @@ def parse_spread(text: str) -> Spread:
     if width < 0.0:
         raise InputError(field_, text, "a width >= 0", "a spread's width cannot be negative")
     return Spread(name, kind, width, unit, text)
+
+
+def _check_rows(sizes: Sequence[int], samples: int) -> None:
+    """At most MAX_ROWS flights: grid points (the product of the axes' ``sizes``) times
+    ``samples`` draws; the error names --monte-carlo or --vary, whichever is to blame."""
+    grid = math.prod(sizes)
+    rows = grid * max(samples, 1)
+    if rows > MAX_ROWS:
+        part = "--monte-carlo" if samples > 0 and samples > MAX_ROWS // max(grid, 1) else "--vary"
+        value = samples if part == "--monte-carlo" else " x ".join(str(s) for s in sizes)
+        raise InputError(part, value, f"at most {MAX_ROWS:.0e} flights in one sweep",
+                         f"this sweep has {rows:.3g}")
 
 
 @dataclass(frozen=True)
@@ -278,12 +302,7 @@ class SweepSpec:
                                       or not isinstance(self.seed, (int, np.integer))
                                       or self.seed < 0):
             raise InputError("--seed", self.seed, "an integer >= 0")
-        rows = self.n_rows
-        if rows > MAX_ROWS:
-            part = "--monte-carlo" if n > 0 and n > MAX_ROWS // max(self.n_grid, 1) else "--vary"
-            value = n if part == "--monte-carlo" else " x ".join(str(len(a)) for a in self.axes)
-            raise InputError(part, value, f"at most {MAX_ROWS:.0e} flights in one sweep",
-                             f"this sweep has {rows:.3g}")
+        _check_rows([len(a) for a in self.axes], n)
 
     @classmethod
     def parse(cls, vary: Sequence[str] = (), spread: Sequence[str] = (), samples: int = 0,
@@ -292,8 +311,12 @@ class SweepSpec:
         one string for a single option)."""
         vary = (vary,) if isinstance(vary, str) else vary
         spread = (spread,) if isinstance(spread, str) else spread
-        return cls(tuple(parse_vary(v) for v in vary), tuple(parse_spread(s) for s in spread),
-                   samples, seed)
+        plans = [_vary_plan(v) for v in vary]
+        spreads = tuple(parse_spread(s) for s in spread)
+        if isinstance(samples, (int, np.integer)) and not isinstance(samples, bool) \
+                and samples >= 0:
+            _check_rows([size for size, _ in plans], samples)  # before the axes are made
+        return cls(tuple(build() for _, build in plans), spreads, samples, seed)
 
     @property
     def n_grid(self) -> int:
