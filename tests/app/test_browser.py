@@ -5,6 +5,7 @@ Screenshots go to test-artifacts/app/ (see conftest.py)."""
 
 from __future__ import annotations
 
+import fcntl
 import json
 import math
 import os
@@ -25,6 +26,24 @@ def js_number(x: float, digits: int = 4) -> str:
     """What the page's fmt() prints: Number(x.toPrecision(4)).toString()."""
     text = repr(float(f"{x:.{digits}g}"))
     return text[:-2] if text.endswith(".0") else text
+
+
+@pytest.fixture(autouse=True)
+def one_browser_at_a_time(tmp_path_factory):
+    """Under pytest-xdist (``-n auto``), the browser tests of all workers take turns: two
+    headless chromiums drawing at once on two cores starve each other (the 3-D view's
+    animation drew 5 frames in more than 30 s).  A lock file in the run's shared
+    temporary folder, held for the test; without xdist there is nothing to share."""
+    if "PYTEST_XDIST_WORKER" not in os.environ:
+        yield
+        return
+    lock = tmp_path_factory.getbasetemp().parent / "ballistica-browser.lock"
+    with open(lock, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 @pytest.fixture
@@ -264,24 +283,31 @@ def test_3d_view_renders_and_the_animation_advances(lab, artifacts):
     assert {"path", "net rod", "ball"} <= set(names)
     ball_x = lambda: lab.evaluate("document.getElementById('plot-3d').data[lab.ballTrace].x[0]")  # noqa: E731
     assert ball_x() == 0
+    # The playback runs on the wall clock, so a browser starved of CPU (another test
+    # process on the other core) draws fewer frames of the same flight, never a
+    # different one: the checks wait for frames, not for a frame rate.
+    ended = "document.getElementById('play').textContent === 'Play the flight'"
+    playing_x = "document.getElementById('plot-3d').data[lab.ballTrace].x[0]"
     lab.locator("#play").click()
-    lab.wait_for_function("lab.frames >= 5")
-    lab.wait_for_timeout(200)
-    middle = ball_x()
-    assert middle > 0
+    lab.wait_for_function(f"lab.frames >= 1 && ({playing_x} > 0 || {ended})", timeout=60_000)
+    assert ball_x() > 0  # the ball left the start
     lab.screenshot(path=str(artifacts / "lab-3d-playing.png"), full_page=True)
-    lab.wait_for_function("document.getElementById('play').textContent === 'Play the flight'", timeout=10_000)
+    lab.wait_for_function(ended, timeout=60_000)
     range_m = value(lab, "r-range")
     assert ball_x() == pytest.approx(range_m, abs=NM)  # ends where the flight ends
-    # ten times slower: after ~0.5 s of playback the ball is ~0.05 s into the flight
+    # ten times slower: the time shown is at most a tenth of the wall time since the
+    # click (performance.now() read before the click and after the frames)
     lab.select_option("#play-speed", "0.1")
     frames = lab.evaluate("lab.frames")
+    before = lab.evaluate("performance.now()")
     lab.locator("#play").click()
-    lab.wait_for_timeout(500)
+    lab.wait_for_function(f"lab.frames >= {frames + 2}", timeout=60_000)
     shown = lab.locator("#play-time").inner_text()
-    t = float(shown.split()[2])
-    assert 0.0 < t < 0.2 and lab.evaluate("lab.frames") > frames
+    elapsed_s = (lab.evaluate("performance.now()") - before) / 1000
     lab.locator("#play").click()  # stop
+    t = float(shown.split()[2])
+    assert 0.0 < t <= 0.1 * elapsed_s + 5e-4  # 3 decimals shown
+    assert lab.evaluate(ended)  # the second click stopped it
     eye = lab.evaluate("JSON.stringify(document.getElementById('plot-3d').layout.scene.camera.eye)")
     lab.locator("#cam-left").click()
     assert lab.evaluate("JSON.stringify(document.getElementById('plot-3d').layout.scene.camera.eye)") != eye

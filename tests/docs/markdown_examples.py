@@ -49,7 +49,7 @@ OPTIONS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 #: The shell commands a page may show (each checked elsewhere in CI).
 SHELL_COMMANDS = (
     'python3 -m venv .venv && .venv/bin/pip install -e . && .venv/bin/ballistica run',
-    'python3 -m venv .venv && .venv/bin/pip install -e ".[all,dev]" && .venv/bin/python -m pytest',
+    'python3 -m venv .venv && .venv/bin/pip install -e ".[all,dev]" && .venv/bin/python -m pytest -n auto',
     '.venv/bin/python -m mkdocs build --strict',
     '.venv/bin/python -m mkdocs serve',
     '.venv/bin/pip install -e ".[bench]" && .venv/bin/python -m benchmarks',

@@ -395,10 +395,11 @@ class BoundSpec:
 def _bounded_width(s: Spread, unit: str) -> float:
     """The spread's width in the column's ``unit``, refused when it is beyond the
     magnitudes every input is held to (limits.MAX_MAGNITUDE in SI): the draws would
-    overflow before the scenario could refuse them."""
-    width = _width_in(s, unit)
+    overflow before the scenario could refuse them.  A conversion that overflows gives
+    inf, silently, and is refused as too wide."""
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore", RuntimeWarning)
+        width = _converted_width(s, unit)
         si = abs(float(Q_(width, _delta(unit) or "dimensionless").to_base_units().magnitude)) \
             if unit else abs(width)
     if not (math.isfinite(width) and si <= MAX_MAGNITUDE):
@@ -443,14 +444,8 @@ def _angle(q: pint.Quantity) -> bool:
     return any(ureg.get_root_units(name)[1] == ureg.Unit("radian") for name in q._units)
 
 
-def _width_in(s: Spread, unit: str) -> float:
-    """The spread's width in ``unit`` (inf when it overflows there: no warning)."""
-    with warnings.catch_warnings(), np.errstate(all="ignore"):
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return _converted_width(s, unit)
-
-
 def _converted_width(s: Spread, unit: str) -> float:
+    """The spread's width in ``unit`` (a difference: degC spreads are kelvins)."""
     if not s.unit or s.unit == unit:
         return s.width
     u = Q_(1.0, s.unit)
