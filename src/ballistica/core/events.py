@@ -36,7 +36,7 @@ import math
 
 import numpy as np
 
-from ._jit import kernel
+from ._jit import inline, kernel
 from .dense import dense_component, dense_rate, dense_rate_component, dense_state
 from .roots import R_B, ROOT_STATE_SIZE, root_converged, root_propose, root_start, root_update
 
@@ -272,7 +272,7 @@ def may_fire_in_step(row, g0, r0, g1, r1):
     return (r0 * r1 < 0.0 and not _turns_away(g0, r0, g1)) or fires(row[E_DIRECTION], g0, g1)
 
 
-@kernel
+@inline
 def step_firings(row, step, g0, r0, g1, r1, work):
     """Firings of one event inside a ``step`` (a layout.Step: start time t0, width h,
     start state y0, dense coefficients q of degree ``degree``), as thetas (ascending)
