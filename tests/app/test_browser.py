@@ -281,15 +281,15 @@ def test_3d_view_renders_and_the_animation_advances(lab, artifacts):
     assert lab.evaluate("!!document.createElement('canvas').getContext('webgl')")
     names = lab.evaluate("document.getElementById('plot-3d').data.map((d) => d.name)")
     assert {"path", "net rod", "ball"} <= set(names)
-    ball_x = lambda: lab.evaluate("document.getElementById('plot-3d').data[lab.ballTrace].x[0]")  # noqa: E731
+    ball_js = "document.getElementById('plot-3d').data[lab.ballTrace].x[0]"
+    ball_x = lambda: lab.evaluate(ball_js)  # noqa: E731
     assert ball_x() == 0
     # The playback runs on the wall clock, so a browser starved of CPU (another test
     # process on the other core) draws fewer frames of the same flight, never a
     # different one: the checks wait for frames, not for a frame rate.
     ended = "document.getElementById('play').textContent === 'Play the flight'"
-    playing_x = "document.getElementById('plot-3d').data[lab.ballTrace].x[0]"
     lab.locator("#play").click()
-    lab.wait_for_function(f"lab.frames >= 1 && ({playing_x} > 0 || {ended})", timeout=60_000)
+    lab.wait_for_function(f"lab.frames >= 1 && ({ball_js} > 0 || {ended})", timeout=60_000)
     assert ball_x() > 0  # the ball left the start
     lab.screenshot(path=str(artifacts / "lab-3d-playing.png"), full_page=True)
     lab.wait_for_function(ended, timeout=60_000)

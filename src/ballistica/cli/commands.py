@@ -708,12 +708,9 @@ def sweep(scenario: str = typer.Argument(..., help="A scenario .toml file or a b
     target hit; `all` for every one together), the range's mean and sd, and the
     dispersion ellipse of the end points; --out writes every flight."""
     from .. import sweep as sw
-
-    from ..io.frames import check_writable
+    from ..io.frames import TABLE_FORMATS, check_writable
 
     if out is not None:
-        from ..io.frames import TABLE_FORMATS
-
         if out.suffix.lower() not in TABLE_FORMATS:
             raise InputError("--out", str(out), "a file ending in .parquet or .csv")
         check_writable(out, "--out")  # before the flights, not after them
